@@ -1,0 +1,1 @@
+"""The canonical quadruped: one topology, one UV layout, one SMAL-order rig, a shape space."""

@@ -1,0 +1,1 @@
+"""Strand rebuild: UV fur maps -> explicit guide strands on a mesh."""

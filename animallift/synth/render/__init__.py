@@ -1,0 +1,1 @@
+"""CPU renderer: textured mesh + explicit strands."""
