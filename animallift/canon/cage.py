@@ -1,0 +1,410 @@
+"""The quad control cage of the canonical quadruped, built from semantic parameters.
+
+The cage is a closed all-quad surface laid out like a box-modelled animal: one tube of 12-vertex rings runs
+from the rump through torso, neck and head to the nose; four 4-vertex leg tubes are extruded from the lower
+flanks, two flattened 4-vertex ear tubes from the skull and a 4-vertex tail tube from the rump cap. Its
+connectivity never depends on the parameters (only positions do), so Catmull–Clark subdivision of it is a fixed
+sparse matrix and every shape key is a cage offset.
+
+Frame: +X forward (tail→head), +Y animal's left, +Z up, metres, ground z = 0 (before grounding).
+Ring vertex ``i`` of a 12-ring sits at angle 30°·i from the ventral midline, counter-clockwise seen from the
+front (i = 0 belly midline, 3 left, 6 dorsal midline, 9 right), so the belly seam runs along vertex 0.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+RING = 12  # vertices per body ring
+
+
+@dataclass(frozen=True)
+class CageParams:
+    """Semantic shape parameters; 1.0 is the mean (a medium dog, ≈0.6 m at the withers).
+
+    Factors scale lengths or radii of one region; ``ear_droop`` is an angle in radians.
+    """
+
+    muzzle_length: float = 1.0
+    muzzle_width: float = 1.0
+    head_size: float = 1.0
+    ear_size: float = 1.0
+    ear_pointiness: float = 0.0
+    ear_droop: float = 0.0
+    neck_length: float = 1.0
+    neck_thickness: float = 1.0
+    neck_raise: float = -0.12
+    """Head carriage: rotation (radians) of neck + head about the withers; positive lifts the head."""
+    body_length: float = 1.0
+    body_girth: float = 1.0
+    chest_width: float = 1.0
+    chest_depth: float = 1.0
+    belly_depth: float = 1.0
+    limb_length: float = 1.0
+    limb_thickness: float = 1.0
+    tail_length: float = 1.0
+    tail_thickness: float = 1.0
+
+
+@dataclass
+class Cage:
+    """A closed all-quad cage.
+
+    vertices float64 [Vc,3]; quads int64 [Fc,4] (outward, counter-clockwise seen from outside);
+    face_region: str per quad (torso, neck, head, muzzle, nose, rump, ear_l/r, leg_fl/fr/hl/hr, sole_*, tail,
+    tail_tip, ear_tip_*); face_tube: (tube name, ring index, angular index) per quad (or None for caps);
+    landmarks: named index arrays of cage vertices (ring members, sole caps, ...).
+    """
+
+    vertices: np.ndarray
+    quads: np.ndarray
+    face_region: list
+    face_tube: list
+    landmarks: dict = field(default_factory=dict)
+
+
+# ----------------------------------------------------------------------------- mean layout
+# Body centreline (x, z), per-ring half-width w, upper and lower half-heights. Rings 0..7 torso, 8..10 neck,
+# 11..13 skull, 14..16 muzzle. Values sculpted by eye against dog proportions (withers ≈ 0.6 m).
+_BODY = np.array([
+    # x,     z,     w,     h_up,  h_down
+    [-0.370, 0.470, 0.066, 0.064, 0.064],   # 0 rump end (capped, tail leaves from its centre)
+    [-0.325, 0.478, 0.104, 0.098, 0.106],   # 1
+    [-0.250, 0.484, 0.120, 0.104, 0.118],   # 2 hips
+    [-0.160, 0.488, 0.114, 0.100, 0.104],   # 3 loin / waist
+    [-0.070, 0.492, 0.120, 0.102, 0.122],   # 4
+    [0.020, 0.496, 0.130, 0.104, 0.146],    # 5 ribs
+    [0.110, 0.500, 0.132, 0.104, 0.164],    # 6 chest
+    [0.195, 0.510, 0.124, 0.102, 0.156],    # 7 shoulders
+    [0.270, 0.548, 0.102, 0.090, 0.112],    # 8 neck base
+    [0.328, 0.610, 0.084, 0.076, 0.086],    # 9 neck
+    [0.374, 0.676, 0.076, 0.068, 0.072],    # 10 throat
+    [0.420, 0.736, 0.074, 0.072, 0.066],    # 11 back of skull
+    [0.476, 0.762, 0.080, 0.074, 0.066],    # 12 skull (ears)
+    [0.532, 0.752, 0.068, 0.060, 0.060],    # 13 stop / eyes
+    [0.578, 0.735, 0.050, 0.040, 0.050],    # 14 muzzle
+    [0.624, 0.725, 0.041, 0.035, 0.043],    # 15 muzzle
+    [0.662, 0.719, 0.032, 0.029, 0.035],    # 16 nose
+])
+_TORSO = range(0, 8)
+_NECK = range(8, 11)
+_SKULL = range(11, 14)
+_MUZZLE = range(14, 17)
+
+# Legs: attach face = (body ring k, angular face index), then rings (dx, dy, z, ax, ay) with dx, dy offsets from
+# the attach face's centroid. Front: shoulder→elbow→carpus→paw (SMAL: nearly vertical); hind: stifle forward,
+# hock back (SMAL: upper leg forward-down, lower leg backward-down).
+_FRONT_LEG = np.array([
+    [0.000, 0.004, 0.300, 0.052, 0.040],
+    [-0.004, 0.006, 0.225, 0.038, 0.032],
+    [-0.004, 0.006, 0.160, 0.031, 0.028],
+    [-0.002, 0.006, 0.100, 0.028, 0.025],
+    [0.006, 0.006, 0.058, 0.028, 0.026],
+    [0.026, 0.006, 0.030, 0.042, 0.032],
+    [0.030, 0.006, 0.006, 0.036, 0.028],
+])
+_HIND_LEG = np.array([
+    [0.012, 0.010, 0.345, 0.070, 0.046],
+    [0.030, 0.010, 0.265, 0.050, 0.036],
+    [-0.010, 0.008, 0.195, 0.036, 0.029],
+    [-0.055, 0.006, 0.125, 0.029, 0.025],
+    [-0.045, 0.006, 0.068, 0.027, 0.025],
+    [-0.024, 0.006, 0.030, 0.040, 0.031],
+    [-0.020, 0.006, 0.006, 0.035, 0.027],
+])
+_FRONT_ATTACH = (6, 1)   # faces between ring 6 and 7, angular face 1 (30°–60°, lower left flank)
+_HIND_ATTACH = (1, 1)    # between ring 1 and 2
+# Ears: rings (dz above the attach face centroid, dy outward, ax front-back, ay width).
+_EAR = np.array([
+    [0.038, 0.006, 0.012, 0.026],
+    [0.075, 0.012, 0.009, 0.019],
+    [0.105, 0.016, 0.007, 0.013],
+])
+_EAR_ATTACH = (12, 4)     # between skull rings 12 and 13, angular face 4 (120°–150°, upper left)
+# Tail: rings (dx back from the rump cap centre, dz, half-size); almost horizontal with a slight droop (SMAL).
+_TAIL = np.array([
+    [0.030, -0.004, 0.024],
+    [0.070, -0.012, 0.021],
+    [0.110, -0.022, 0.019],
+    [0.150, -0.034, 0.017],
+    [0.190, -0.047, 0.015],
+    [0.230, -0.060, 0.0135],
+    [0.270, -0.073, 0.012],
+    [0.310, -0.086, 0.0105],
+    [0.350, -0.098, 0.009],
+    [0.385, -0.108, 0.007],
+])
+
+
+def _ring_frames(centre_xz: np.ndarray):
+    """Tangent and dorsal 'up' unit vectors (in 3-D) of the body centreline at each ring."""
+    p = np.stack([centre_xz[:, 0], np.zeros(len(centre_xz)), centre_xz[:, 1]], axis=1)
+    t = np.gradient(p, axis=0)
+    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    up = np.stack([-t[:, 2], np.zeros(len(t)), t[:, 0]], axis=1)
+    return p, t, up
+
+
+def _body_rings(p: CageParams) -> np.ndarray:
+    """[17, 12, 3] ring vertices of the body tube for parameters ``p``."""
+    body = _BODY.copy()
+    x0 = body[0, 0]
+    # body length scales the torso about its middle; everything in front rides along
+    mid = 0.5 * (body[0, 0] + body[7, 0])
+    torso_x = mid + (body[: 8, 0] - mid) * p.body_length
+    shift_front = torso_x[7] - body[7, 0]
+    body[:8, 0] = torso_x
+    body[8:, 0] += shift_front
+    body[:8, 2:] *= p.body_girth
+    body[4:8, 2] *= p.chest_width ** np.array([0.4, 0.8, 1.0, 1.0])
+    body[4:8, 4] *= p.chest_depth ** np.array([0.5, 1.0, 1.0, 0.8])
+    body[2:5, 4] *= p.belly_depth ** np.array([0.5, 1.0, 0.6])
+    # neck: scale the neck segment; the head group rides on its end
+    base = body[7, :2].copy()
+    neck_end_old = body[10, :2].copy()
+    body[8:11, :2] = base + (body[8:11, :2] - base) * p.neck_length
+    body[11:, :2] += body[10, :2] - neck_end_old
+    body[8:11, 2:] *= p.neck_thickness
+    # head size: scale skull + muzzle about the skull centre
+    hc = body[12, :2].copy()
+    body[11:, :2] = hc + (body[11:, :2] - hc) * p.head_size
+    body[11:, 2:] *= p.head_size
+    # muzzle: the face in front of the skull (stop, muzzle, nose) scales in length; muzzle rings in width/height
+    skull = body[12, :2].copy()
+    body[13:, :2] = skull + (body[13:, :2] - skull) * p.muzzle_length ** np.array([[0.5], [1.0], [1.0], [1.0]])
+    body[14:, 2:] *= p.muzzle_width
+    # head carriage: rotate neck + head about the withers (in the sagittal plane)
+    pivot = body[7, :2].copy()
+    c, s = np.cos(p.neck_raise), np.sin(p.neck_raise)
+    rel = body[8:, :2] - pivot
+    body[8:, :2] = pivot + np.stack([c * rel[:, 0] - s * rel[:, 1], s * rel[:, 0] + c * rel[:, 1]], axis=1)
+    del x0
+    centres, tangent, up = _ring_frames(body[:, :2])
+    # torso frames come from the torso alone, so neck and head keys never tilt the torso rings (or the legs)
+    _, tangent[:8], up[:8] = _ring_frames(body[:8, :2])
+    lateral = np.array([0.0, 1.0, 0.0])
+    ang = np.deg2rad(30.0 * np.arange(RING))
+    rings = np.empty((len(body), RING, 3))
+    for r in range(len(body)):
+        w, hu, hd = body[r, 2:]
+        h = np.where(np.cos(ang) > 0, hd, hu)  # lower half uses h_down
+        rings[r] = centres[r] + (-np.cos(ang) * h)[:, None] * up[r] + (np.sin(ang) * w)[:, None] * lateral
+    return rings
+
+
+class _Builder:
+    def __init__(self):
+        self.verts: list[np.ndarray] = []
+        self.quads: list[tuple] = []
+        self.region: list[str] = []
+        self.tube: list = []
+
+    def add(self, pts: np.ndarray) -> np.ndarray:
+        start = sum(len(v) for v in self.verts)
+        pts = np.atleast_2d(pts)
+        self.verts.append(pts)
+        return np.arange(start, start + len(pts))
+
+    def quad(self, a, b, c, d, region, tube=None):
+        self.quads.append((int(a), int(b), int(c), int(d)))
+        self.region.append(region)
+        self.tube.append(tube)
+
+    def remove_quad(self, index: int):
+        q = self.quads.pop(index)
+        self.region.pop(index)
+        self.tube.pop(index)
+        return q
+
+
+def _coons_grid(border: np.ndarray, dome: np.ndarray) -> np.ndarray:
+    """Interior of a 4×4 vertex grid from its 12 border vertices (diamond order 0..11); returns [4,3].
+
+    Border walk: (0,0)→(3,0) = b0..b3, (3,0)→(3,3) = b3..b6, (3,3)→(0,3) = b6..b9, (0,3)→(0,0) = b9..b11,b0.
+    ``dome`` is added to every interior vertex (pushes the cap outwards).
+    """
+    g = {}
+    walk = [(a, 0) for a in range(4)] + [(3, b) for b in range(1, 4)] + [(a, 3) for a in (2, 1, 0)] + [(0, b) for b in (2, 1)]
+    for idx, ab in enumerate(walk):
+        g[ab] = border[idx]
+    out = []
+    for (a, b) in [(1, 1), (2, 1), (2, 2), (1, 2)]:
+        u, v = a / 3.0, b / 3.0
+        bottom = g[(a, 0)]
+        top = g[(a, 3)]
+        left = g[(0, b)]
+        right = g[(3, b)]
+        corners = (1 - u) * (1 - v) * g[(0, 0)] + u * (1 - v) * g[(3, 0)] + u * v * g[(3, 3)] + (1 - u) * v * g[(0, 3)]
+        out.append((1 - v) * bottom + v * top + (1 - u) * left + u * right - corners + dome)
+    return np.array(out)
+
+
+def _grid_index(border_idx: np.ndarray, interior_idx: np.ndarray) -> dict:
+    walk = [(a, 0) for a in range(4)] + [(3, b) for b in range(1, 4)] + [(a, 3) for a in (2, 1, 0)] + [(0, b) for b in (2, 1)]
+    g = {ab: border_idx[i] for i, ab in enumerate(walk)}
+    for i, ab in enumerate([(1, 1), (2, 1), (2, 2), (1, 2)]):
+        g[ab] = interior_idx[i]
+    return g
+
+
+def _extrude_tube(bld: _Builder, face_corners: np.ndarray, ring_pts: list[np.ndarray], region: str,
+                  cap_region: str, tube_name: str) -> list[np.ndarray]:
+    """Extrude 4-vertex rings from the 4 cage vertices ``face_corners``; side quads + an end cap."""
+    prev = face_corners
+    rings_idx = [face_corners]
+    for k, pts in enumerate(ring_pts):
+        idx = bld.add(pts)
+        for i in range(4):
+            j = (i + 1) % 4
+            bld.quad(prev[i], prev[j], idx[j], idx[i], region, (tube_name, k, i))
+        prev = idx
+        rings_idx.append(idx)
+    bld.quad(prev[0], prev[1], prev[2], prev[3], cap_region, None)
+    return rings_idx
+
+
+def _ring_around(centre: np.ndarray, corners: np.ndarray, face_centre: np.ndarray, axes: tuple, half: tuple) -> np.ndarray:
+    """Place a 4-vertex ring at ``centre`` whose vertex i sits on the same side as face corner i."""
+    a0, a1 = axes
+    d = corners - face_centre
+    x, y = d @ a0, d @ a1
+    # half sign, half the face's own shape: keeps the ring's cyclic order for square, sheared and diamond faces
+    s0 = 0.5 * np.sign(x) + 0.5 * x / np.abs(x).max()
+    s1 = 0.5 * np.sign(y) + 0.5 * y / np.abs(y).max()
+    return centre + s0[:, None] * half[0] * a0 + s1[:, None] * half[1] * a1
+
+
+def build_cage(params: CageParams | None = None) -> Cage:
+    """Build the cage for ``params`` (default: the mean). Connectivity is identical for every parameter set."""
+    p = params or CageParams()
+    bld = _Builder()
+    rings = _body_rings(p)
+    nb = len(rings)
+    ring_idx = [bld.add(rings[r]) for r in range(nb)]
+    face_of = {}
+    for r in range(nb - 1):
+        region = "torso" if r < 7 else ("neck" if r < 10 else ("head" if r < 13 else "muzzle"))
+        for i in range(RING):
+            j = (i + 1) % RING
+            face_of[(r, i)] = (int(ring_idx[r][i]), int(ring_idx[r][j]), int(ring_idx[r + 1][j]), int(ring_idx[r + 1][i]))
+            bld.quad(ring_idx[r][i], ring_idx[r][j], ring_idx[r + 1][j], ring_idx[r + 1][i], region, ("body", r, i))
+    landmarks: dict = {"body_rings": np.stack(ring_idx)}
+
+    # --- caps: nose (front) and rump (back, with the tail's root quad in its centre)
+    def cap(r: int, outward: np.ndarray, region: str):
+        border = rings[r]
+        interior = _coons_grid(border, outward)
+        iidx = bld.add(interior)
+        g = _grid_index(ring_idx[r], iidx)
+        cells = {}
+        for a in range(3):
+            for b in range(3):
+                cells[(a, b)] = len(bld.quads)
+                bld.quad(g[(a, b)], g[(a + 1, b)], g[(a + 1, b + 1)], g[(a, b + 1)], region, ("cap_" + region, a, b))
+        return g, cells
+
+    c_front = rings[-1].mean(axis=0) - rings[-2].mean(axis=0)
+    c_back = rings[0].mean(axis=0) - rings[1].mean(axis=0)
+    nose_size = np.linalg.norm(rings[-1][6] - rings[-1][0])
+    rump_size = np.linalg.norm(rings[0][6] - rings[0][0])
+    nose_g, _ = cap(nb - 1, 0.22 * nose_size * c_front / np.linalg.norm(c_front), "nose")
+    rump_g, rump_cells = cap(0, 0.28 * rump_size * c_back / np.linalg.norm(c_back), "rump")
+    landmarks["nose_tip"] = np.array([nose_g[(1, 1)], nose_g[(2, 1)], nose_g[(2, 2)], nose_g[(1, 2)]])
+
+    # --- tail from the rump cap's centre quad
+    centre_q = bld.remove_quad(rump_cells[(1, 1)])
+    corners = np.array(centre_q)
+    V = np.concatenate(bld.verts)
+    base_c = V[corners].mean(axis=0)
+    tail_pts = []
+    for dx, dz, hs in _TAIL:
+        c = base_c + np.array([-dx * p.tail_length, 0.0, dz * p.tail_length])
+        tail_pts.append(_ring_around(c, V[corners], base_c, (np.array([0, 1.0, 0]), np.array([0, 0, 1.0])),
+                                     (hs * p.tail_thickness, hs * p.tail_thickness)))
+    landmarks["tail_rings"] = np.stack(_extrude_tube(bld, corners, tail_pts, "tail", "tail_tip", "tail"))
+
+    # --- legs and ears: extrude from body faces (removing those faces); right side mirrors the left
+    def extrude_from(attach: tuple, side: int, table: np.ndarray, kind: str, name: str):
+        r, i = attach
+        if side < 0:
+            i = (RING - 1 - i) % RING  # mirror the angular face index across the midplane
+        q = np.array(face_of[(r, i)])
+        # face indices shift after removals: locate the quad by its vertices instead
+        bld.remove_quad(bld.quads.index(face_of[(r, i)]))
+        V = np.concatenate(bld.verts)
+        fc = V[q].mean(axis=0)
+        pts = []
+        for row in table:
+            if kind == "leg":
+                dx, dy, z, ax, ay = row
+                zc = fc[2] + (z - fc[2]) * 1.0
+                top = fc[2]
+                zc = top - (top - z) * p.limb_length if z < top else z
+                c = np.array([fc[0] + dx * p.limb_length, fc[1] + side * dy, zc])
+                pts.append(_ring_around(c, V[q], fc, (np.array([1.0, 0, 0]), np.array([0, 1.0, 0])),
+                                        (ax * p.limb_thickness, ay * p.limb_thickness)))
+            else:
+                dz, dy, ax, ay = row
+                k = len(pts)
+                taper = 1.0 - p.ear_pointiness * (k / (len(table) - 1)) * 0.7
+                rel = np.array([0.0, side * dy, dz]) * p.ear_size * p.head_size
+                # droop: rotate about the x axis through the ear base, tipping the ear outwards and down
+                th = side * p.ear_droop
+                rot = np.array([[1, 0, 0], [0, np.cos(th), -np.sin(th)], [0, np.sin(th), np.cos(th)]])
+                c = fc + rot @ rel
+                a0 = np.array([1.0, 0, 0])
+                a1 = rot @ np.array([0, 1.0, 0])
+                pts.append(_ring_around(c, V[q], fc, (a0, a1),
+                                        (ax * p.ear_size * p.head_size * max(taper, 0.2),
+                                         ay * p.ear_size * p.head_size * max(taper, 0.15))))
+        cap_region = ("sole_" if kind == "leg" else "ear_tip_") + name
+        region = ("leg_" if kind == "leg" else "ear_") + name
+        return np.stack(_extrude_tube(bld, q, pts, region, cap_region, region))
+
+    for side, s in ((1, "l"), (-1, "r")):
+        landmarks[f"leg_f{s}"] = extrude_from(_FRONT_ATTACH, side, _FRONT_LEG, "leg", "f" + s)
+        landmarks[f"leg_h{s}"] = extrude_from(_HIND_ATTACH, side, _HIND_LEG, "leg", "h" + s)
+        landmarks[f"ear_{s}"] = extrude_from(_EAR_ATTACH, side, _EAR, "ear", s)
+
+    verts = np.concatenate(bld.verts)
+    quads = np.array(bld.quads, dtype=np.int64)
+    quads = _orient_outward(verts, quads)
+    return Cage(vertices=verts, quads=quads, face_region=list(bld.region), face_tube=list(bld.tube), landmarks=landmarks)
+
+
+def _orient_outward(verts: np.ndarray, quads: np.ndarray) -> np.ndarray:
+    """Make quad windings consistent (BFS over shared edges), then outward (positive signed volume)."""
+    quads = quads.copy()
+    edge_faces: dict = {}
+    for f, q in enumerate(quads):
+        for k in range(4):
+            a, b = int(q[k]), int(q[(k + 1) % 4])
+            edge_faces.setdefault((min(a, b), max(a, b)), []).append(f)
+    seen = np.zeros(len(quads), dtype=bool)
+    for start in range(len(quads)):
+        if seen[start]:
+            continue
+        seen[start] = True
+        stack = [start]
+        while stack:
+            f = stack.pop()
+            q = quads[f]
+            for k in range(4):
+                a, b = int(q[k]), int(q[(k + 1) % 4])
+                for g in edge_faces[(min(a, b), max(a, b))]:
+                    if g == f or seen[g]:
+                        continue
+                    qg = list(quads[g])
+                    # a consistent neighbour traverses the shared edge as b -> a
+                    ia = qg.index(a)
+                    if qg[(ia + 1) % 4] == b:
+                        quads[g] = quads[g][::-1]
+                    seen[g] = True
+                    stack.append(g)
+    tri = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+    v0, v1, v2 = verts[tri[:, 0]], verts[tri[:, 1]], verts[tri[:, 2]]
+    vol = np.einsum("ij,ij->i", v0, np.cross(v1, v2)).sum() / 6.0
+    if vol < 0:
+        quads = quads[:, ::-1].copy()
+    return quads

@@ -1,0 +1,62 @@
+"""``pipeline status [IMAGE…]``: what the cache holds; with images, which stages are cached for them."""
+from __future__ import annotations
+
+import json
+
+from animallift.engine.cli_support import add_spec_args, human_bytes, open_spec, open_store
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("status", help="cache contents; per-stage cached/missing for IMAGE(s)")
+    p.add_argument("images", nargs="*", metavar="IMAGE")
+    add_spec_args(p)
+    p.add_argument("--verify", action="store_true", help="check every payload digest (reads all bytes)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=main)
+
+
+def main(args) -> int:
+    store = open_store(args)
+    if args.images:
+        from animallift.engine.plan import image_input, plan_image
+
+        spec = open_spec(args)
+        rows = []
+        for img in args.images:
+            plan = plan_image(spec, image_input(img), store)
+            rows.append({"image": img, "stages": {p.name: ("cached" if p.status == "cached" else p.reason)
+                                                  for p in plan.stages.values()}})
+        if args.json:
+            print(json.dumps(rows, indent=1))
+        else:
+            for r in rows:
+                print(r["image"])
+                for name, st in r["stages"].items():
+                    print(f"  {name:<15} {st}")
+        return 0
+    summary, corrupt = [], []
+    for stage in store.stages():
+        n, size = 0, 0
+        for key in store.keys(stage):
+            entry, reason = store.check(stage, key, full=args.verify)
+            if entry is None:
+                corrupt.append(f"{stage}/{key}: {reason}")
+                continue
+            n += 1
+            size += sum(v["size"] for v in entry.manifest.get("payload", {}).values())
+        summary.append({"stage": stage, "entries": n, "bytes": size})
+    leftovers = [str(p) for p in store.leftovers()]
+    runs = store.runs()
+    if args.json:
+        print(json.dumps({"root": str(store.root), "stages": summary, "corrupt": corrupt,
+                          "leftovers": leftovers, "images": len(runs)}, indent=1))
+        return 0
+    print(f"cache {store.root}")
+    if not summary:
+        print("  (empty)")
+    for s in summary:
+        print(f"  {s['stage']:<15} {s['entries']:>4} entries  {human_bytes(s['bytes']):>10}")
+    print(f"  {len(runs)} image(s) in the run index; {len(leftovers)} leftover temp dir(s)")
+    for c in corrupt:
+        print(f"  corrupt: {c}")
+    return 0

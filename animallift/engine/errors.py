@@ -1,0 +1,35 @@
+"""Errors raised by the pipeline engine: ``PipelineError`` and its subclasses, all one-line user messages."""
+from __future__ import annotations
+
+from animallift.errors import AnimalLiftError
+
+
+class PipelineError(AnimalLiftError):
+    """Base of every failure of the pipeline engine (spec, cache, execution)."""
+
+
+class SpecError(PipelineError):
+    """pipeline.yaml, a ``--set`` override or a stage selection flag is invalid; the message names the YAML path."""
+
+
+class DeclarationError(PipelineError):
+    """A stage implementation is declared inconsistently (programming error in ``stages/*.py``)."""
+
+
+class CorruptEntryError(PipelineError):
+    """A cache entry failed verification (missing manifest or payload, digest mismatch); it will be recomputed."""
+
+    def __init__(self, stage: str, key: str, reason: str):
+        super().__init__(f"cache entry {stage}/{key[:12]} is corrupt: {reason}")
+        self.stage, self.key, self.reason = stage, key, reason
+
+    def __reduce__(self):  # keep picklable for dask.distributed transport
+        return (CorruptEntryError, (self.stage, self.key, self.reason))
+
+
+def did_you_mean(name: str, choices) -> str:
+    """`` (did you mean 'x'?)`` for the closest of ``choices`` to ``name``, or ``""`` when none is close."""
+    import difflib
+
+    match = difflib.get_close_matches(str(name), [str(c) for c in choices], n=1, cutoff=0.6)
+    return f" (did you mean '{match[0]}'?)" if match else ""

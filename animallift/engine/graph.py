@@ -1,0 +1,238 @@
+"""Turn image plans into one dask graph and run it (synchronous, threads, or dask.distributed).
+
+Each computing stage is a node: check the store again (a concurrent run may have filled it) → hit: load;
+miss: compute + store. Cached values that a computing stage needs are load nodes. Node functions never raise:
+a failure becomes a ``failed`` record and its consumers ``skipped``, so one failing image never loses the
+others. Dask keys are ``<stage>-<cache key>``, so identical work across images is done once.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from dask._task_spec import Task, TaskRef
+
+from animallift.engine.errors import CorruptEntryError
+from animallift.engine.plan import ImagePlan
+from animallift.engine.spec import PipelineSpec
+from animallift.engine.stage import IMAGE, ImageInput, StageContext, StageDecl
+from animallift.engine.store import Store, library_versions
+
+
+@dataclass
+class StageRecord:
+    """Outcome of one stage for one image. status: computed | cached | failed | skipped | corrupt."""
+
+    name: str
+    status: str
+    seconds: float
+    key: str
+    reason: str = ""
+    error: str = ""
+    outputs: dict[str, str] = field(default_factory=dict)  # published label -> absolute path in the store
+    asset_dir: str = ""
+
+    def public(self) -> dict:
+        return {"name": self.name, "status": self.status, "seconds": round(self.seconds, 4), "key": self.key}
+
+
+@dataclass
+class Output:
+    """What a node hands to its consumers: the loaded value (None on failure) and its record."""
+
+    value: Any
+    record: StageRecord
+
+
+@dataclass(frozen=True)
+class NodeJob:
+    """Everything a worker needs to load or compute one stage (plain data + the declaration)."""
+
+    store_root: str
+    stage: str
+    key: str
+    decl: StageDecl
+    params: Any
+    input_names: tuple[str, ...]
+    manifest: dict
+    mode: str  # "compute" | "load"
+    force: bool
+    publish: bool
+    image: ImageInput | None
+    reason: str = ""
+
+
+def dask_key(stage: str, key: str) -> str:
+    return f"{stage}-{key}"
+
+
+def record_key(stage: str, key: str) -> str:
+    return f"record-{stage}-{key}"
+
+
+def _published(rec: StageRecord, value: Any) -> None:
+    from animallift.engine.codecs import DirectoryArtifact
+
+    if isinstance(value, DirectoryArtifact):
+        rec.asset_dir = str(value.root)
+        rec.outputs = {k: str(value.root / v) for k, v in value.outputs.items()}
+
+
+def run_node(job: NodeJob, *upstream: Output) -> Output:
+    """Load or compute one stage; never raises for stage errors (they become a failed record)."""
+    store = Store(job.store_root)
+    t0 = time.perf_counter()
+    for up in upstream:
+        if up.record.status in ("failed", "skipped", "corrupt"):
+            return Output(None, StageRecord(job.stage, "skipped", 0.0, job.key, f"upstream {up.record.name} "
+                                            f"{up.record.status}"))
+    scratch = None
+    try:
+        entry, _ = store.check(job.stage, job.key)
+        if job.mode == "load" or (entry is not None and not job.force):
+            if entry is None:
+                raise CorruptEntryError(job.stage, job.key, "entry vanished after planning")
+            value = store.load(entry)
+            rec = StageRecord(job.stage, "cached", time.perf_counter() - t0, job.key)
+        else:
+            if entry is not None:
+                store.discard(job.stage, job.key)  # --force: replace, do not lose the race to the old entry
+            inputs = {name: up.value for name, up in zip(job.input_names, upstream)}
+            inputs.update({name: job.image for name, src in job.manifest["inputs"].items() if src == IMAGE})
+            scratch = store.scratch_dir(job.stage)
+            value = job.decl(job.params, inputs, StageContext(job.stage, job.key, scratch))
+            compute_s = time.perf_counter() - t0
+            manifest = dict(job.manifest, codec=job.decl.codec, deterministic=job.decl.deterministic,
+                            libraries=library_versions(), timings={"compute_s": round(compute_s, 6)})
+            entry, won = store.put(job.stage, job.key, value, manifest)
+            value = store.load(entry) if (not won or job.decl.codec == "directory") else value
+            rec = StageRecord(job.stage, "computed", time.perf_counter() - t0, job.key, job.reason)
+        if job.publish:
+            _published(rec, value)
+        return Output(value, rec)
+    except CorruptEntryError as exc:
+        return Output(None, StageRecord(job.stage, "corrupt", time.perf_counter() - t0, job.key, exc.reason))
+    except Exception as exc:  # a stage failure is data: report it, let other images go on
+        err = f"{type(exc).__name__}: {exc}"
+        return Output(None, StageRecord(job.stage, "failed", time.perf_counter() - t0, job.key, err,
+                                        traceback.format_exc(limit=8)))
+    finally:
+        if scratch is not None and scratch.exists():
+            shutil.rmtree(scratch, ignore_errors=True)
+
+
+def record_of(out: Output) -> StageRecord:
+    return out.record
+
+
+def build_graph(spec: PipelineSpec, plans: list[ImagePlan], store: Store) -> tuple[dict, list[list[str]]]:
+    """(dask graph, per image: the record keys to gather in stage order)."""
+    dsk: dict[str, Task] = {}
+    wanted: list[list[str]] = []
+    for plan in plans:
+        keys = []
+        for name, sp in plan.stages.items():
+            if sp.status == "skip" or (sp.status == "cached" and not sp.load):
+                continue
+            st = spec.stages[name]
+            srcs = [(inp, src) for inp, src in st.inputs.items() if src != IMAGE]
+            mode = "compute" if sp.status == "compute" else "load"
+            job = NodeJob(str(store.root), name, sp.key, st.decl, st.params,
+                          tuple(inp for inp, _ in srcs) if mode == "compute" else (),
+                          dict(sp.ingredients, code_files=sp.code_files, inputs=dict(st.inputs),
+                               image_path=plan.image.path),
+                          mode, sp.reason.startswith("forced"), sp.publish, plan.image, sp.reason)
+            refs = [TaskRef(dask_key(src, plan.stages[src].key)) for _, src in srcs] if mode == "compute" else []
+            dk = dask_key(name, sp.key)
+            dsk[dk] = Task(dk, run_node, job, *refs)
+            dsk[record_key(name, sp.key)] = Task(record_key(name, sp.key), record_of, TaskRef(dk))
+            keys.append(record_key(name, sp.key))
+        wanted.append(keys)
+    return dsk, wanted
+
+
+def execute(spec: PipelineSpec, plans: list[ImagePlan], store: Store, *, scheduler: str = "sync",
+            on_record: Callable[[StageRecord], None] | None = None, progress: bool = False,
+            workers: int | None = None) -> list[dict[str, StageRecord]]:
+    """Run the plans; returns per image the records of the stages that ran, were loaded or failed.
+
+    scheduler: ``sync`` (in-process, for tests), ``threads``, ``local`` (a LocalCluster) or a scheduler address.
+    """
+    dsk, wanted = build_graph(spec, plans, store)
+    flat = sorted({k for ks in wanted for k in ks})
+    if on_record is not None:  # cached stages nobody needs to load: no node, report them up front
+        for plan in plans:
+            for name, sp in plan.stages.items():
+                if sp.status == "cached" and not sp.load:
+                    on_record(StageRecord(name, "cached", 0.0, sp.key))
+    results: dict[str, StageRecord] = {}
+    if flat:
+        if scheduler in ("sync", "threads"):
+            results = _run_local(dsk, flat, scheduler, on_record)
+        else:
+            results = _run_distributed(dsk, flat, scheduler, on_record, progress, workers or len(plans))
+    out = []
+    for plan, keys in zip(plans, wanted):
+        recs = {results[k].name: results[k] for k in keys}
+        ordered = {}
+        for name, sp in plan.stages.items():
+            if name in recs:
+                ordered[name] = recs[name]
+            elif sp.status == "cached":
+                ordered[name] = StageRecord(name, "cached", 0.0, sp.key)
+        out.append(ordered)
+    return out
+
+
+def _run_local(dsk, keys, scheduler, on_record):
+    import dask
+    from dask.callbacks import Callback
+
+    class _Echo(Callback):
+        def _posttask(self, key, result, dsk, state, id):
+            if on_record is not None and isinstance(result, Output):  # the node itself: true completion order
+                on_record(result.record)
+
+    get = dask.get if scheduler == "sync" else dask.threaded.get
+    with _Echo():
+        values = get(dsk, keys)
+    return dict(zip(keys, values))
+
+
+def _run_distributed(dsk, keys, address, on_record, progress, n_workers):
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if address == "local":
+        n = max(1, min(n_workers, os.cpu_count() or 1))
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+    else:
+        client = Client(address)
+    try:
+        futures = client.get(dsk, keys, sync=False)
+        by_future = dict(zip(futures, keys))
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(futures), unit="stage", desc="pipeline", leave=False)
+        results = {}
+        for fut in as_completed(futures):
+            rec = fut.result()
+            results[by_future[fut]] = rec
+            if bar is not None:
+                bar.update(1)
+            if on_record is not None:
+                on_record(rec)
+        if bar is not None:
+            bar.close()
+        return results
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

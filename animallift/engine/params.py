@@ -1,0 +1,142 @@
+"""Typed stage parameters: a frozen dataclass per implementation, one docstring (``doc``) per field.
+
+YAML values and ``--set`` overrides are checked against the field types before anything runs; a wrong key or
+type is a :class:`SpecError` naming the YAML path. Supported field types: ``bool``, ``int``, ``float`` (ints are
+accepted and widened), ``str``, ``Literal[...]``, ``X | None`` and ``tuple[X, ...]`` / fixed ``tuple[X, Y]``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from typing import Any
+
+from animallift.engine.errors import DeclarationError, SpecError, did_you_mean
+
+
+def param(default: Any, doc: str, *, file: bool = False) -> Any:
+    """A params-dataclass field with its docstring.
+
+    ``file=True`` marks a path to a file or directory (model weights, config) that enters the cache key by the
+    digest of its bytes, not by its path string; an empty string means "no file".
+    """
+    if isinstance(default, (list, dict, set)):
+        raise DeclarationError(f"param default {default!r} is mutable; use a tuple")
+    return dataclasses.field(default=default, metadata={"doc": doc, "file": file})
+
+
+def check_params_class(cls: type) -> None:
+    """Raise DeclarationError unless ``cls`` is a frozen dataclass whose every field has a default and a doc."""
+    if not (dataclasses.is_dataclass(cls) and isinstance(cls, type)):
+        raise DeclarationError(f"{cls!r} is not a dataclass")
+    if not cls.__dataclass_params__.frozen:
+        raise DeclarationError(f"params class {cls.__name__} must be frozen (@dataclass(frozen=True))")
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        if not f.metadata.get("doc"):
+            raise DeclarationError(f"{cls.__name__}.{f.name} has no doc; declare it with param(default, doc)")
+        if f.default is dataclasses.MISSING:
+            raise DeclarationError(f"{cls.__name__}.{f.name} needs a default")
+        _coerce(f.default, hints[f.name], f"{cls.__name__}.{f.name}")  # the default must fit its own type
+
+
+def file_fields(cls: type) -> list[str]:
+    """Names of the fields declared with ``file=True``."""
+    return [f.name for f in dataclasses.fields(cls) if f.metadata.get("file")]
+
+
+def field_docs(cls: type) -> dict[str, str]:
+    """Field name -> its one-line doc."""
+    return {f.name: f.metadata["doc"] for f in dataclasses.fields(cls)}
+
+
+def build_params(cls: type, raw: Any, path: str) -> Any:
+    """Instantiate ``cls`` from a YAML mapping; unknown keys and wrong types raise SpecError at ``path``."""
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, dict):
+        raise SpecError(f"{path}: expected a mapping of params, got {type(raw).__name__}")
+    hints = typing.get_type_hints(cls)
+    names = [f.name for f in dataclasses.fields(cls)]
+    values = {}
+    for k, v in raw.items():
+        if k not in names:
+            known = ", ".join(names) or "none"
+            raise SpecError(f"{path}.{k}: unknown param{did_you_mean(k, names)}; known params: {known}")
+        values[k] = _coerce(v, hints[k], f"{path}.{k}")
+    try:
+        return cls(**values)
+    except (ValueError, TypeError) as exc:  # __post_init__ range checks
+        raise SpecError(f"{path}: {exc}") from None
+
+
+def replace_param(instance: Any, name: str, value: Any, path: str) -> Any:
+    """A copy of ``instance`` with ``name`` set to ``value`` (type-checked); SpecError at ``path`` otherwise.
+
+    ``path`` names the param itself, e.g. ``--set texture_flow.cfg_scale``.
+    """
+    current = {f.name: getattr(instance, f.name) for f in dataclasses.fields(instance)}
+    if name not in current:
+        raise SpecError(f"{path}: unknown param{did_you_mean(name, current)}; known params: {', '.join(current)}")
+    current[name] = value
+    return build_params(type(instance), current, path.rsplit(".", 1)[0])
+
+
+def params_to_data(instance: Any) -> dict:
+    """Plain JSON data of a params instance (tuples become lists); the canonical form hashed into keys."""
+    return {f.name: _to_data(getattr(instance, f.name)) for f in dataclasses.fields(instance)}
+
+
+def _to_data(v: Any) -> Any:
+    return [_to_data(x) for x in v] if isinstance(v, tuple) else v
+
+
+def _type_name(tp: Any) -> str:
+    return getattr(tp, "__name__", None) or str(tp).replace("typing.", "")
+
+
+def _coerce(value: Any, tp: Any, path: str) -> Any:
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin in (typing.Union, types.UnionType):
+        if value is None and type(None) in args:
+            return None
+        rest = [a for a in args if a is not type(None)]
+        errors = []
+        for a in rest:
+            try:
+                return _coerce(value, a, path)
+            except SpecError as exc:
+                errors.append(exc)
+        raise SpecError(f"{path}: expected {' or '.join(_type_name(a) for a in args)}, got {_describe(value)}")
+    if origin is typing.Literal:
+        if value in args and type(value) in {type(a) for a in args}:
+            return value
+        choices = ", ".join(repr(a) for a in args)
+        raise SpecError(f"{path}: expected one of {choices}, got {_describe(value)}{did_you_mean(value, args)}")
+    if origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            raise SpecError(f"{path}: expected a list, got {_describe(value)}")
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_coerce(v, args[0], f"{path}[{i}]") for i, v in enumerate(value))
+        if len(value) != len(args):
+            raise SpecError(f"{path}: expected a list of {len(args)} values, got {len(value)}")
+        return tuple(_coerce(v, a, f"{path}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
+    if tp is bool:
+        if isinstance(value, bool):
+            return value
+    elif tp is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    elif tp is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+    elif tp is str:
+        if isinstance(value, str):
+            return value
+    else:
+        raise DeclarationError(f"{path}: unsupported param type {_type_name(tp)}")
+    raise SpecError(f"{path}: expected {_type_name(tp)}, got {_describe(value)}")
+
+
+def _describe(value: Any) -> str:
+    return "null" if value is None else f"{type(value).__name__} {value!r}"

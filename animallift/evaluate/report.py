@@ -1,0 +1,147 @@
+"""Write an evaluation's results: JSON, markdown and CSV tables, and the comparison sheet PNG (all atomic)."""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from animallift.evaluate.suite import EvalResult
+
+COLUMNS = ("cd_l1", "l1_hair_cm", "l2_hair_cm", "tex_l1", "psnr", "ssim", "cat_agree", "cat_agree_coarse",
+           "feat_cos", "niqe", "lpips", "mv_clip", "fid_clip", "patch_fid")
+"""Metric columns in table order (a column appears when some row has it)."""
+LOWER_IS_BETTER = {"cd_l1", "l1_hair_cm", "l2_hair_cm", "tex_l1", "niqe", "lpips", "fid_clip", "patch_fid"}
+
+
+def json_safe(v):
+    """NaN/inf -> None so the JSON is standard (PSNR is already capped)."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, np.generic):
+        return json_safe(v.item())
+    return v
+
+
+def rows_json(res: EvalResult) -> dict:
+    """``{"rows": [...], "unavailable": {...}}`` — the object ``pipeline eval --json`` prints."""
+    rows = [{k: json_safe(v) for k, v in r.items()} for r in res.summary]
+    return {"rows": rows, "unavailable": dict(res.unavailable)}
+
+
+def _atomic_write_bytes(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _fmt(v) -> str:
+    if isinstance(v, str):
+        return v
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "–"
+    if isinstance(v, int):
+        return str(v)
+    return f"{v:.4f}" if abs(v) < 10 else f"{v:.2f}"
+
+
+def _columns(rows: list[dict]) -> list[str]:
+    return [c for c in COLUMNS if any(c in r for r in rows)]
+
+
+def markdown_table(rows: list[dict], lead: tuple[str, ...] = ("method", "condition", "n")) -> str:
+    cols = _columns(rows)
+    arrow = {c: (" ↓" if c in LOWER_IS_BETTER else " ↑") for c in cols}
+    head = "| " + " | ".join(list(lead) + [c + arrow[c] for c in cols]) + " |"
+    sep = "|" + "|".join(["---"] * (len(lead) + len(cols))) + "|"
+    body = ["| " + " | ".join(_fmt(r.get(k)) for k in list(lead) + cols) + " |" for r in rows]
+    return "\n".join([head, sep] + body)
+
+
+def markdown_report(res: EvalResult, title: str) -> str:
+    clean = [r for r in res.summary if r["condition"] in ("clean", "mean")]
+    robust = [r for r in res.summary if r["condition"] not in ("clean", "mean") and not
+              r["condition"].startswith("view_")]
+    views = sorted((r for r in res.summary if r["condition"].startswith("view_")), key=lambda r: int(r["condition"][5:]))
+    parts = [f"# {title}", "", markdown_table(clean)]
+    if robust:
+        parts += ["", "## Robustness (model, corrupted inputs)", "", markdown_table(robust)]
+    if views:
+        parts += ["", "## Viewpoint buckets (model, clean inputs)", "", markdown_table(views)]
+    if res.unavailable:
+        parts += ["", "## Unavailable metrics", ""] + [f"- `{k}`: {v}" for k, v in sorted(res.unavailable.items())]
+    parts += ["", "CD-L1: ½(mean NN distance both ways) after unit-bbox normalisation + similarity ICP (unit-box "
+              "units). L1-Hair: element-wise mean |Δoffset| over GT fur cells, cm; L2-Hair: mean per-point "
+              "distance, cm. Texture metrics under the UV mask, [0,1] scale; PSNR capped at 100 dB. "
+              "cat_agree / feat_cos / NIQE on six turntable renders vs. the input (EfficientNet-Lite0 ImageNet).",
+              ""]
+    return "\n".join(parts)
+
+
+def csv_text(rows: list[dict]) -> str:
+    keys: list[str] = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=keys, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if json_safe(r.get(k)) is None else r.get(k)) for k in keys})
+    return buf.getvalue()
+
+
+def _fit(img: np.ndarray, size: int) -> np.ndarray:
+    """Any uint8/float [H,W,3] -> uint8 [size,size,3] (nearest resample of a centre square crop)."""
+    a = np.asarray(img)
+    if a.dtype != np.uint8:
+        a = np.clip(np.rint(a * 255.0), 0, 255).astype(np.uint8)
+    h, w = a.shape[:2]
+    s = min(h, w)
+    a = a[(h - s) // 2:(h - s) // 2 + s, (w - s) // 2:(w - s) // 2 + s, :3]
+    idx = (np.arange(size) * s / size).astype(np.int64)
+    return a[idx][:, idx]
+
+
+def sheet_image(rows: list[list[np.ndarray]], size: int = 192, pad: int = 4) -> np.ndarray:
+    """Grid of tiles (one row per sample) -> uint8 [H,W,3] on white."""
+    ncol = max(len(r) for r in rows)
+    out = np.full((len(rows) * (size + pad) + pad, ncol * (size + pad) + pad, 3), 255, np.uint8)
+    for i, row in enumerate(rows):
+        for j, tile in enumerate(row):
+            y, x = pad + i * (size + pad), pad + j * (size + pad)
+            out[y:y + size, x:x + size] = _fit(tile, size)
+    return out
+
+
+def write_report(res: EvalResult, out_dir: str | Path, title: str) -> dict[str, Path]:
+    """results.json, results.md, results.csv, per_sample.csv, sheet.png under out_dir; returns the paths."""
+    from animallift.imaging import write_png
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"json": out / "results.json", "md": out / "results.md", "csv": out / "results.csv",
+             "per_sample": out / "per_sample.csv", "sheet": out / "sheet.png"}
+    full = rows_json(res)
+    full["sheet_columns"] = res.sheet_header
+    full["samples"] = [{k: json_safe(v) for k, v in r.items()} for r in res.samples]
+    _atomic_write_bytes(paths["json"], (json.dumps(full, indent=1, sort_keys=False) + "\n").encode())
+    _atomic_write_bytes(paths["md"], markdown_report(res, title).encode())
+    _atomic_write_bytes(paths["csv"], csv_text(res.summary).encode())
+    _atomic_write_bytes(paths["per_sample"], csv_text(res.samples).encode())
+    if res.sheet:
+        write_png(paths["sheet"], sheet_image(res.sheet))
+    else:
+        paths.pop("sheet")
+    return paths

@@ -1,0 +1,251 @@
+"""One training sample, end to end: ``make_sample(index, seed, cfg, out_dir)`` composes shape → coat texture →
+groom → pose → LBS → rigid strand posing → render, and commits ``samples/<id>/`` atomically.
+
+Determinism: the sample seed comes from (global seed, index) through ``numpy.random.SeedSequence``; every random
+choice inside draws from its own child stream (species/breed, shape, texture, groom, pose, camera, lighting,
+background, sensor grain), so a sample can be regenerated from its ``meta.json`` seed alone and does not depend
+on which worker ran it or in which order.
+
+The composition pieces live behind :class:`Parts` (real modules by default, imported lazily) so the file-writing
+side can be tested before/without the heavy pieces; the shipped path always uses :func:`default_parts`.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from animallift.errors import AnimalLiftError
+from animallift.synth import datagen_io as io
+from animallift.synth.pose_apply import pose_mesh, pose_strands, strands_from_offsets
+from animallift.synth.poses import sample_pose
+
+DATASET_FORMAT = "animallift-dataset"
+DATASET_VERSION = 1
+_STREAMS = ("identity", "shape", "texture", "groom", "pose", "camera", "lighting", "background", "grain")
+
+
+@dataclass(frozen=True)
+class DatagenConfig:
+    """Settings of a dataset build (everything that changes the bytes of a sample)."""
+
+    seed: int = 0
+    """global seed; sample i's seed is derived from (seed, i)"""
+    res: int = 256
+    """rendered image size (square), pixels"""
+    texture_res: int = 512
+    """canonical UV texture size, pixels (power of two)"""
+    fur_res: int = 128
+    """UV fur map size Hf = Wf"""
+    strand_points: int = 16
+    """points per guide strand S (offsets store S-1)"""
+    max_render_strands: int = 20000
+    """guide strands drawn in the render (a seeded subset when the groom has more)"""
+    strand_width: float = 0.0012
+    """rendered strand width at the root, metres (tapers to 40 % at the tip)"""
+    write_depth: bool = True
+    """also write depth.exr"""
+
+    def dataset_json(self, template_digest: str) -> dict:
+        return {"format": DATASET_FORMAT, "version": DATASET_VERSION, "template_digest": template_digest,
+                "texture_res": self.texture_res, "image_res": self.res, "fur_res": self.fur_res,
+                "strand_points": self.strand_points, "seed": self.seed,
+                "max_render_strands": self.max_render_strands, "strand_width": self.strand_width}
+
+
+def sample_seed(global_seed: int, index: int) -> int:
+    """Seed of sample ``index``: 63-bit int from SeedSequence(global_seed, spawn_key=(index,))."""
+    ss = np.random.SeedSequence(int(global_seed), spawn_key=(int(index),))
+    return int(ss.generate_state(1, np.uint64)[0]) >> 1
+
+
+def sample_streams(seed: int) -> dict[str, np.random.Generator]:
+    """Independent named generators for one sample (fixed order: adding a stream at the end keeps the others)."""
+    children = np.random.SeedSequence(int(seed)).spawn(len(_STREAMS))
+    return {name: np.random.default_rng(c) for name, c in zip(_STREAMS, children)}
+
+
+def _int_seed(rng: np.random.Generator) -> int:
+    return int(rng.integers(0, 2**31 - 1))
+
+
+@dataclass(frozen=True)
+class Parts:
+    """The composition pieces (see docs/contracts.md §1 and the issue's API notes)."""
+
+    template: Callable[[], Any]
+    """() -> CanonicalTemplate (cached)"""
+    breeds: Callable[[], Mapping[str, tuple[str, ...]]]
+    """() -> {species: (breed, ...)}"""
+    sample_shape: Callable[..., Any]
+    """(species, rng, breed=) -> ShapeSample(species, breed, coeffs [K], vertices [N,3], joints [35,3])"""
+    coat_texture: Callable[..., tuple[np.ndarray, dict]]
+    """(template, species, breed, rng, res) -> (rgb float32 [res,res,3] sRGB in [0,1], info dict)"""
+    groom: Callable[..., Any]
+    """(template, vertices, species, breed, rng, fur_res, strand_points) -> Groom"""
+    sample_camera: Callable[[np.ndarray, int], Any]
+    """(points [...,3], seed) -> Camera (with to_dict)"""
+    sample_lighting: Callable[[int], Any]
+    """(seed) -> Lighting (with to_dict)"""
+    render: Callable[..., Any]
+    """(vertices, faces, uv, uv_faces, texture, strands, camera, lighting, background, res, seed) -> RenderResult"""
+    strands: Callable[..., Any]
+    """(points [M,P,3], colors [M,3] or [M,P,3], widths [M,P]) -> renderer strand container"""
+
+
+def breeds_by_species(raw) -> dict[str, tuple[str, ...]]:
+    """Normalise ``morphology.BREEDS`` to {species: (breed, ...)}; accepts {species: [breed]},
+    {species: {breed: preset}}, {breed: species} and {breed: preset-with-.species}."""
+    out: dict[str, list[str]] = {}
+    for key, value in dict(raw).items():
+        if isinstance(value, str):
+            out.setdefault(value, []).append(key)
+        elif hasattr(value, "species"):
+            out.setdefault(value.species, []).append(key)
+        else:
+            out.setdefault(key, []).extend(list(value))
+    return {s: tuple(sorted(set(b))) for s, b in out.items()}
+
+
+class MissingPartError(AnimalLiftError):
+    """A composition piece of the dataset builder is not installed/importable."""
+
+
+def default_parts() -> Parts:
+    """The real pieces: canonical template + morphology, synth.texture, synth.groom, synth.render."""
+    try:
+        import torch
+
+        from animallift.canon import morphology
+        from animallift.canon.template import load_template
+        from animallift.synth.groom import groom
+        from animallift.synth.render.camera import sample_camera
+        from animallift.synth.render.render import render, sample_lighting
+        from animallift.synth.render.scene import Strands
+        from animallift.synth.texture import coat_texture
+    except ImportError as exc:
+        raise MissingPartError(f"dataset builder piece missing: {exc}; install the full project "
+                               f"(pip install -e .) or finish that module") from exc
+
+    torch.set_num_threads(1)  # one process per core scales better than intra-op threads (renderer notes)
+
+    def _render(vertices, faces, uv, uv_faces, texture, strands, camera, lighting, background, res, seed):
+        return render(vertices, faces, uv, uv_faces, texture, strands, camera, lighting=lighting,
+                      background=background, res=res, seed=seed)
+
+    return Parts(template=load_template, breeds=lambda: breeds_by_species(morphology.BREEDS),
+                 sample_shape=morphology.sample, coat_texture=coat_texture, groom=groom,
+                 sample_camera=sample_camera, sample_lighting=sample_lighting, render=_render,
+                 strands=lambda points, colors, widths: Strands(points=points, colors=colors, widths=widths))
+
+
+def _strand_colors(groom, mask: np.ndarray, m: int) -> np.ndarray:
+    """Per-strand (or per-point) sRGB colours of the valid cells from ``groom.colors``."""
+    colors = getattr(groom, "colors", None)
+    if colors is None:
+        return np.full((m, 3), 0.5, dtype=np.float32)
+    colors = np.asarray(colors, dtype=np.float32)
+    if colors.shape[:2] == mask.shape:
+        return colors[mask]
+    if colors.shape[0] == m:
+        return colors
+    raise ValueError(f"groom.colors has shape {colors.shape}; expected [Hf,Wf,3], [Hf,Wf,S,3] or [M,...]")
+
+
+def fur_preview(offsets: np.ndarray, density: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """UV-space fur preview, float32 [Hf,Wf,3] in [0,1]: hue = tip direction (0.5 + 0.5·dir, canonical axes),
+    brightness = tip distance / max, scaled by density / max; black outside the mask."""
+    tip = np.asarray(offsets, dtype=np.float64)[..., -1, :]
+    length = np.linalg.norm(tip, axis=-1)
+    direction = tip / np.maximum(length, 1e-12)[..., None]
+    dens = np.asarray(density, dtype=np.float64)
+    bright = (0.35 + 0.65 * length / max(length.max(), 1e-12)) * (0.5 + 0.5 * dens / max(dens.max(), 1e-12))
+    img = (0.5 + 0.5 * direction) * bright[..., None] * np.asarray(mask, dtype=bool)[..., None]
+    return np.clip(img, 0.0, 1.0).astype(np.float32)
+
+
+def build_sample(index: int, seed: int, cfg: DatagenConfig, splits: Mapping[str, str], parts: Parts) -> dict:
+    """Generate one sample in memory: {"meta": dict, "files": {name: bytes-producing payload}}."""
+    t = parts.template()
+    rng = sample_streams(seed)
+    table = parts.breeds()
+    species = sorted(table)[int(rng["identity"].integers(len(table)))]
+    breed = table[species][int(rng["identity"].integers(len(table[species])))]
+
+    shape = parts.sample_shape(species, rng["shape"], breed=breed)
+    rest_v = np.asarray(shape.vertices, dtype=np.float32)
+    rest_j = np.asarray(shape.joints, dtype=np.float32)
+    texture, tex_info = parts.coat_texture(t, species, breed, rng["texture"], cfg.texture_res)
+    g = parts.groom(t, rest_v, species, breed, rng["groom"], cfg.fur_res, cfg.strand_points)
+
+    pose = sample_pose(rng["pose"], species)
+    posed = pose_mesh(rest_v, t.dense_weights(), rest_j, pose.pose, pose.bob, pose.contacts, pose.swing)
+
+    mask = np.asarray(g.mask, dtype=bool)
+    offsets = np.where(mask[..., None, None], np.asarray(g.offsets, dtype=np.float32), 0.0)
+    pts, rf, rb = strands_from_offsets(offsets, mask, g.root_face, g.root_bary, rest_v, t.faces)
+    colors = _strand_colors(g, mask, len(pts))
+    if len(pts) > cfg.max_render_strands:  # seeded subset, kept in UV order for stable bytes
+        keep = np.sort(rng["groom"].choice(len(pts), cfg.max_render_strands, replace=False))
+        pts, rf, rb, colors = pts[keep], rf[keep], rb[keep], colors[keep]
+    posed_pts = pose_strands(pts, rf, rb, rest_v, posed.vertices, t.faces, weights=t.dense_weights(),
+                             transforms=posed.transforms)
+    taper = np.linspace(1.0, 0.4, posed_pts.shape[1], dtype=np.float32)
+    strands = parts.strands(posed_pts, colors, np.broadcast_to(cfg.strand_width * taper, posed_pts.shape[:2]).copy())
+
+    cloud = np.concatenate([posed.vertices, posed_pts.reshape(-1, 3)])
+    camera = parts.sample_camera(cloud, _int_seed(rng["camera"]))
+    lighting = parts.sample_lighting(_int_seed(rng["lighting"]))
+    background = _int_seed(rng["background"])
+    result = parts.render(posed.vertices, t.faces, t.uv, t.uv_faces, texture, strands, camera, lighting,
+                          background, cfg.res, _int_seed(rng["grain"]))
+
+    q, scale = io.quantize_offsets(offsets, mask)
+    density = np.where(mask, np.asarray(g.density, dtype=np.float32), 0.0).astype(np.float32)
+    meta = {
+        "id": io.sample_id(index), "index": int(index), "split": splits[breed], "species": species, "breed": breed,
+        "seed": int(seed), "shape_coeffs": np.asarray(shape.coeffs, dtype=np.float64).round(6),
+        "pose": posed.pose.astype(np.float64).round(6), "trans": posed.trans.astype(np.float64).round(6),
+        "pose_name": pose.name, "gait_phase": pose.phase, "camera": camera, "lighting": lighting,
+        "background_seed": background, "texture_info": tex_info, "num_strands": int(mask.sum()),
+        "template_digest": t.digest,
+    }
+    return {
+        "meta": io.jsonable(meta),
+        "image": io.to_uint8(np.asarray(result.rgb)[..., :3]),
+        "mask": io.to_uint8(np.asarray(result.mask)),
+        "depth": np.asarray(result.depth, dtype=np.float32) if cfg.write_depth else None,
+        "texture": io.to_uint8(np.asarray(texture)[..., :3]),
+        "geometry": {"vertices": rest_v, "joints": rest_j},
+        "fur": {"offsets_q": q, "offset_scale": scale, "density": density, "mask": mask},
+    }
+
+
+def write_sample_files(d: Path, sample: dict) -> None:
+    """Write one in-memory sample into directory ``d`` (meta.json last: its presence marks completion)."""
+    io.write_image(d / "image.png", sample["image"])
+    io.write_image(d / "mask.png", sample["mask"])
+    if sample["depth"] is not None:
+        io.write_image(d / "depth.exr", sample["depth"])
+    io.write_image(d / "texture.png", sample["texture"])
+    io.atomic_write_bytes(d / "geometry.npz", io.npz_bytes(sample["geometry"]))
+    io.atomic_write_bytes(d / "fur.npz", io.npz_bytes(sample["fur"]))
+    io.atomic_write_json(d / "meta.json", sample["meta"])
+
+
+def make_sample(index: int, seed: int, cfg: DatagenConfig, out_dir: str, splits: Mapping[str, str],
+                parts: Parts | None = None) -> dict:
+    """Generate sample ``index`` with ``seed`` and commit ``out_dir/samples/<id>/``; returns its meta dict.
+
+    This is the dask task: it takes and returns plain data only (the real parts are resolved in the worker).
+    """
+    sample = build_sample(index, seed, cfg, splits, parts or default_parts())
+    io.commit_sample(Path(out_dir) / "samples", io.sample_id(index), lambda d: write_sample_files(d, sample))
+    return sample["meta"]
+
+
+def config_from_dict(d: Mapping) -> DatagenConfig:
+    known = {k: d[k] for k in asdict(DatagenConfig()) if k in d}
+    return DatagenConfig(**known)

@@ -1,0 +1,296 @@
+"""File side of the dataset builder: atomic writes, deterministic npz, images, fur quantisation, the
+tmp-dir-then-rename sample commit, resumability scans, the manifest and the breed-level split.
+
+Layout (docs/contracts.md §2): ``DIR/samples/<id>/`` appears atomically (written in ``samples/.tmp-<id>-<uuid>/``
+then renamed), so a sample directory without a ``meta.json`` never exists unless something outside the builder
+made it. Every file here is written deterministically: same arrays → same bytes.
+"""
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import re
+import shutil
+import uuid
+import zipfile
+from pathlib import Path
+from typing import Callable, Iterable, Mapping
+
+import numpy as np
+
+SAMPLE_ID = re.compile(r"^\d{6}$")
+TMP_PREFIX = ".tmp-"
+SPLITS = ("train", "val", "test")
+
+
+def sample_id(index: int) -> str:
+    """Zero-padded 6-digit sample id."""
+    return f"{int(index):06d}"
+
+
+# ---------------------------------------------------------------- atomic single files
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temp file in the same folder and ``os.replace``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def json_bytes(obj) -> bytes:
+    """Canonical JSON (sorted keys, 2-space indent, trailing newline); numpy values become lists/scalars."""
+    return (json.dumps(jsonable(obj), sort_keys=True, indent=2, allow_nan=False) + "\n").encode()
+
+
+def jsonable(obj):
+    """Plain-JSON view of numpy arrays/scalars, tuples and dataclass-like ``to_dict`` objects."""
+    if hasattr(obj, "to_dict") and callable(obj.to_dict):
+        obj = obj.to_dict()
+    if isinstance(obj, Mapping):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
+def atomic_write_json(path: Path, obj) -> None:
+    atomic_write_bytes(path, json_bytes(obj))
+
+
+def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
+    """An ``.npz`` (stored, uncompressed) whose bytes depend only on the arrays: ``np.savez`` stamps the current
+    time into every zip entry, which would break same-seed → same-bytes."""
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", compression=zipfile.ZIP_STORED) as zf:
+        for name in sorted(arrays):
+            arr = np.ascontiguousarray(arrays[name])
+            if arr.dtype == object:
+                raise TypeError(f"{name}: object arrays cannot be stored without pickle")
+            entry = io.BytesIO()
+            np.lib.format.write_array(entry, arr, allow_pickle=False)
+            zf.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0)), entry.getvalue())
+    return buf.getvalue()
+
+
+def read_npz(path: Path) -> dict[str, np.ndarray]:
+    with np.load(path, allow_pickle=False) as z:
+        return {k: z[k] for k in z.files}
+
+
+# ---------------------------------------------------------------- images (OpenImageIO)
+def write_image(path: Path, pixels: np.ndarray) -> None:
+    """Write uint8 (PNG) or float32 (EXR) pixels [H,W] or [H,W,C] with OpenImageIO, atomically.
+
+    PNGs go through :func:`animallift.imaging.write_png` (the project's writer). EXRs are written here because the
+    OpenEXR writer stamps the current time into a ``DateTime`` header unless one is given, which
+    ``imaging.write_exr`` does not pin yet (same data must give the same bytes).
+    """
+    import OpenImageIO as oiio
+
+    path = Path(path)
+    px = np.ascontiguousarray(pixels)
+    if path.suffix.lower() == ".png":
+        from animallift.imaging import write_png
+
+        if px.dtype != np.uint8:
+            raise TypeError(f"{path.name}: PNG pixels must be uint8, got {px.dtype}")
+        write_png(path, px)
+        return
+    if px.ndim == 2:
+        px = px[..., None]
+    fmt = {np.dtype(np.uint8): "uint8", np.dtype(np.float32): "float"}.get(px.dtype)
+    if fmt is None:
+        raise TypeError(f"{path.name}: pixels must be uint8 or float32, got {px.dtype}")
+    tmp = path.with_name(f".{path.stem}.{uuid.uuid4().hex}{path.suffix}")  # OIIO picks the format by suffix
+    out = oiio.ImageOutput.create(str(tmp))
+    if out is None:
+        raise OSError(f"OpenImageIO cannot write {path.suffix} files: {oiio.geterror()}")
+    try:
+        spec = oiio.ImageSpec(px.shape[1], px.shape[0], px.shape[2], fmt)
+        if path.suffix.lower() == ".exr":
+            spec.attribute("compression", "zip")
+            spec.attribute("DateTime", "1970:01:01 00:00:00")  # the EXR writer stamps "now" otherwise
+        if not (out.open(str(tmp), spec) and out.write_image(px) and out.close()):
+            raise OSError(f"writing {path}: {out.geterror()}")
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def read_image(path: Path) -> np.ndarray:
+    """Pixels of an image file as stored ([H,W,C], uint8 for PNG, float32 for EXR)."""
+    import OpenImageIO as oiio
+
+    buf = oiio.ImageBuf(str(path))
+    fmt = oiio.UINT8 if buf.spec().format == oiio.TypeDesc("uint8") else oiio.FLOAT
+    px = buf.get_pixels(fmt)
+    if px is None or buf.has_error:
+        raise OSError(f"cannot read {path}: {buf.geterror()}")
+    return np.asarray(px)
+
+
+def to_uint8(img: np.ndarray) -> np.ndarray:
+    """Float image in [0,1] -> uint8 (round half to even after clipping)."""
+    return np.clip(np.rint(np.asarray(img, dtype=np.float64) * 255.0), 0, 255).astype(np.uint8)
+
+
+# ---------------------------------------------------------------- fur quantisation
+def quantize_offsets(offsets: np.ndarray, mask: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """int8 quantisation with a per-axis scale (the paper's release format).
+
+    ``offsets`` float [Hf,Wf,S-1,3] metres; cells outside ``mask`` [Hf,Wf] are stored as 0. scale = max|offset| per
+    axis / 127 (metres per unit; 1.0 for an all-zero axis). Returns (q int8 [Hf,Wf,S-1,3], scale float32 [3]);
+    offsets ≈ q * scale with error ≤ scale / 2.
+    """
+    off = np.asarray(offsets, dtype=np.float64)
+    if mask is not None:
+        off = np.where(np.asarray(mask, dtype=bool)[..., None, None], off, 0.0)
+    peak = np.abs(off).reshape(-1, 3).max(axis=0) if off.size else np.zeros(3)
+    scale = np.where(peak > 0, peak / 127.0, 1.0).astype(np.float32)
+    q = np.clip(np.rint(off / scale.astype(np.float64)), -127, 127).astype(np.int8)
+    return q, scale
+
+
+def dequantize_offsets(q: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    return q.astype(np.float32) * np.asarray(scale, dtype=np.float32)
+
+
+# ---------------------------------------------------------------- sample directories
+def commit_sample(samples_dir: Path, sid: str, write: Callable[[Path], None]) -> bool:
+    """Run ``write(tmp_dir)`` into ``samples/.tmp-<id>-<uuid>/`` and rename it to ``samples/<id>/``.
+
+    Returns False (and discards the temp dir) when another writer committed the same id first — every writer of
+    an id makes the same bytes, so either copy is right. The rename is the commit point: readers never see a
+    partially written sample.
+    """
+    samples_dir = Path(samples_dir)
+    samples_dir.mkdir(parents=True, exist_ok=True)
+    tmp = samples_dir / f"{TMP_PREFIX}{sid}-{uuid.uuid4().hex}"
+    tmp.mkdir()
+    try:
+        write(tmp)
+        try:
+            os.rename(tmp, samples_dir / sid)
+        except OSError:
+            if (samples_dir / sid / "meta.json").exists():
+                return False
+            raise
+        return True
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def finished_ids(samples_dir: Path) -> set[str]:
+    """Ids of committed samples (a ``<id>/meta.json`` exists)."""
+    samples_dir = Path(samples_dir)
+    if not samples_dir.is_dir():
+        return set()
+    return {p.name for p in samples_dir.iterdir() if SAMPLE_ID.match(p.name) and (p / "meta.json").is_file()}
+
+
+def clean_partial(samples_dir: Path) -> int:
+    """Remove leftovers of killed runs: ``.tmp-*`` dirs and id dirs without ``meta.json``. Returns the count.
+
+    Only safe while no other builder writes into the same folder (the driver holds :func:`acquire_lock`).
+    """
+    samples_dir = Path(samples_dir)
+    if not samples_dir.is_dir():
+        return 0
+    n = 0
+    for p in samples_dir.iterdir():
+        broken = SAMPLE_ID.match(p.name) and p.is_dir() and not (p / "meta.json").is_file()
+        if p.name.startswith(TMP_PREFIX) or broken:
+            shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink()
+            n += 1
+    return n
+
+
+def rebuild_manifest(out_dir: Path) -> int:
+    """Write ``manifest.jsonl`` from ``samples/*/meta.json`` (one compact JSON line per sample, id order)."""
+    out_dir = Path(out_dir)
+    lines = []
+    for sid in sorted(finished_ids(out_dir / "samples")):
+        meta = json.loads((out_dir / "samples" / sid / "meta.json").read_text())
+        lines.append(json.dumps(meta, sort_keys=True, separators=(",", ":")))
+    atomic_write_bytes(out_dir / "manifest.jsonl", ("\n".join(lines) + ("\n" if lines else "")).encode())
+    return len(lines)
+
+
+# ---------------------------------------------------------------- lock
+def acquire_lock(out_dir: Path) -> Path:
+    """Create ``DIR/.datagen.lock`` (pid) exclusively; a lock whose process is gone is taken over."""
+    from animallift.errors import InputError
+
+    lock = Path(out_dir) / ".datagen.lock"
+    for _ in range(2):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                pid = int(lock.read_text().strip() or "0")
+            except (OSError, ValueError):
+                pid = 0
+            if pid and _alive(pid):
+                raise InputError(f"another datagen (pid {pid}) is writing {out_dir}; wait for it, or delete "
+                                 f"{lock} if that process is not a datagen") from None
+            lock.unlink(missing_ok=True)
+            continue
+        with os.fdopen(fd, "w") as f:
+            f.write(str(os.getpid()))
+        return lock
+    raise InputError(f"cannot lock {out_dir}; delete {lock} and retry")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+# ---------------------------------------------------------------- breed-level split
+def breed_splits(breeds_by_species: Mapping[str, Iterable[str]],
+                 fractions: tuple[float, float, float] = (0.8, 0.1, 0.1)) -> dict[str, list[str]]:
+    """Deterministic breed-level train/val/test split; no breed in two splits.
+
+    Within each species, breeds are ordered by sha256(species/breed) (stable, independent of list order and of the
+    dataset seed) and dealt out by ``fractions``; a species with ≥ 3 breeds gets at least one val and one test
+    breed, with 2 breeds one train + one test, with 1 breed train only. A breed name listed under two species
+    goes where it first lands (in sorted species order) so the split stays disjoint.
+    """
+    out: dict[str, list[str]] = {s: [] for s in SPLITS}
+    seen: set[str] = set()
+    for species in sorted(breeds_by_species):
+        names = sorted({b for b in breeds_by_species[species] if b not in seen},
+                       key=lambda b: hashlib.sha256(f"{species}/{b}".encode()).hexdigest())
+        n = len(names)
+        n_test = 0 if n < 2 else max(1, int(round(fractions[2] * n)))
+        n_val = 0 if n < 3 else max(1, int(round(fractions[1] * n)))
+        out["test"] += names[:n_test]
+        out["val"] += names[n_test:n_test + n_val]
+        out["train"] += names[n_test + n_val:]
+        seen.update(names)
+    return {k: sorted(v) for k, v in out.items()}
+
+
+def split_of(splits: Mapping[str, Iterable[str]]) -> dict[str, str]:
+    """breed -> split name."""
+    return {b: s for s, breeds in splits.items() for b in breeds}

@@ -1,0 +1,167 @@
+"""Surface fields shared by coat textures and grooms: per-vertex parts, smoothing, landmarks, comb field, mane.
+
+Everything is defined per template vertex (fixed topology, so a vertex index is the same anatomical point on
+every instance) and baked into UV images through the template's UV raster (face + barycentrics per texel).
+Frame: canonical, +X forward, +Y left, +Z up, metres.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+import scipy.sparse as sp
+
+from animallift.canon.parts import PART_ID
+from animallift.canon.skeleton import JOINT_NAMES
+
+_TORSO_JOINTS = {"root", "pelvis0", "spine", "spine0", "spine1", "spine2", "spine3", "Neck", "Head", "Mouth"}
+_J = {n: i for i, n in enumerate(JOINT_NAMES)}
+
+
+def vertex_parts(template) -> np.ndarray:
+    """int64 [N]: a part id per vertex (the lowest-index face touching it wins: stable on part borders)."""
+    out = np.zeros(template.num_vertices, dtype=np.int64)
+    f = template.faces[::-1].reshape(-1)
+    out[f] = np.repeat(template.face_part[::-1].astype(np.int64), 3)
+    return out
+
+
+@lru_cache(maxsize=4)
+def _adjacency(template) -> sp.csr_matrix:
+    """Row-normalised vertex adjacency (umbrella operator) of the template mesh, float32 [N,N]."""
+    f = template.faces
+    n = template.num_vertices
+    i = np.concatenate([f[:, 0], f[:, 1], f[:, 2], f[:, 1], f[:, 2], f[:, 0]])
+    j = np.concatenate([f[:, 1], f[:, 2], f[:, 0], f[:, 0], f[:, 1], f[:, 2]])
+    a = sp.csr_matrix((np.ones(len(i), dtype=np.float32), (i, j)), shape=(n, n))
+    a.data[:] = 1.0
+    deg = np.asarray(a.sum(axis=1)).ravel()
+    return sp.diags(1.0 / np.maximum(deg, 1.0)).astype(np.float32) @ a
+
+
+def smooth(template, values: np.ndarray, iterations: int = 8, alpha: float = 0.6) -> np.ndarray:
+    """Laplacian smoothing of per-vertex values [N, ...] on the mesh (seam-free: positions share vertices)."""
+    a = _adjacency(template)
+    v = np.asarray(values, dtype=np.float32)
+    shape = v.shape
+    v = v.reshape(shape[0], -1)
+    for _ in range(int(iterations)):
+        v = (1.0 - alpha) * v + alpha * (a @ v)
+    return v.reshape(shape).astype(np.float32)
+
+
+def part_indicator(template, names, iterations: int = 0) -> np.ndarray:
+    """float32 [N]: 1 on vertices of the named parts, optionally smoothed into a soft weight."""
+    ids = [PART_ID[n] for n in names]
+    w = np.isin(vertex_parts(template), ids).astype(np.float32)
+    return smooth(template, w, iterations) if iterations else w
+
+
+def bake(template, res: int, values: np.ndarray, fill=np.nan) -> np.ndarray:
+    """Interpolate per-vertex values [N, ...] into a UV image [res, res, ...] (``fill`` outside the charts)."""
+    face, bary = template.uv_raster(res)
+    v = np.asarray(values, dtype=np.float32)
+    out = np.full(face.shape + v.shape[1:], fill, dtype=np.float32)
+    inside = face >= 0
+    corners = v[template.faces[face[inside]]]  # [M,3,...]
+    b = bary[inside].reshape((-1, 3) + (1,) * (v.ndim - 1))
+    out[inside] = (b * corners).sum(axis=1)
+    return out
+
+
+# ---------------------------------------------------------------------- landmarks
+@lru_cache(maxsize=4)
+def _landmark_vertices(template) -> dict[str, int]:
+    """Vertex ids of the eyes, the nose tip, the chin and the inner-ear centres on the mean template."""
+    v = template.vertices.astype(np.float64)
+    parts = vertex_parts(template)
+    head = np.isin(parts, [PART_ID["face"], PART_ID["muzzle"]])
+    hv = v[head]
+    # the eye sits just behind the face/muzzle border, up and to the side on the head ellipse
+    mz = v[parts == PART_ID["muzzle"]]
+    x_eye = mz[:, 0].min() + 0.15 * np.ptp(mz[:, 0])
+    ring = hv[np.abs(hv[:, 0] - x_eye) < 0.02]
+    zc, half_w, half_h = ring[:, 2].mean(), np.abs(ring[:, 1]).max(), 0.5 * np.ptp(ring[:, 2])
+    out = {}
+    for side, s in (("eye_l", 1.0), ("eye_r", -1.0)):
+        target = np.array([x_eye, s * 0.72 * half_w, zc + 0.62 * half_h])
+        idx = np.flatnonzero(head)
+        out[side] = int(idx[np.argmin(np.linalg.norm(v[idx] - target, axis=1))])
+    nose = np.flatnonzero(parts == PART_ID["nose"])
+    out["nose"] = int(nose[np.argmax(v[nose, 0])])
+    jaw = np.flatnonzero(parts == PART_ID["jaw"])
+    out["chin"] = int(jaw[np.argmin(v[jaw, 2] - 0.3 * v[jaw, 0])])
+    return out
+
+
+def landmarks(template, vertices=None) -> dict[str, np.ndarray]:
+    """3-D landmark positions (float32 [3], metres) on ``vertices`` (default: mean shape) + ``head_scale`` [1]."""
+    v = template.vertices if vertices is None else np.asarray(vertices)
+    ids = _landmark_vertices(template)
+    out = {k: v[i].astype(np.float32) for k, i in ids.items()}
+    out["head_scale"] = np.float32(np.linalg.norm(out["eye_l"] - out["eye_r"]))
+    return out
+
+
+# ---------------------------------------------------------------------- comb direction field
+def bone_directions(template, joints: np.ndarray) -> np.ndarray:
+    """float32 [35,3]: the comb direction of each bone (the segment joint → its children's mean).
+
+    Leaf joints use parent → joint. Torso/neck/head bones are reversed so fur runs head → tail; legs, tail and
+    ears keep parent → child (distal). This is Infinigen's rule before projection into the tangent plane.
+    """
+    j = np.asarray(joints, dtype=np.float64)
+    parents = template.parents
+    d = np.zeros_like(j)
+    for k in range(len(j)):
+        kids = np.flatnonzero(parents == k)
+        if k == _J["root"]:
+            kids = np.array([_J["pelvis0"]])
+        if k == _J["Head"]:
+            kids = np.array([_J["Mouth"]])
+        d[k] = (j[kids].mean(axis=0) - j[k]) if len(kids) else (j[k] - j[parents[k]])
+        if JOINT_NAMES[k] in _TORSO_JOINTS:
+            d[k] = -d[k]
+    d /= np.linalg.norm(d, axis=1, keepdims=True) + 1e-12
+    return d.astype(np.float32)
+
+
+def comb_field(template, vertices=None, droop: float = 0.35, normals=None) -> np.ndarray:
+    """Unit comb direction per vertex, float32 [N,3], tangent to the surface (canonical frame).
+
+    Skin-weighted bone directions (smooth across joints), plus a downward bias ``droop`` (fur on the flanks
+    and legs falls back *and* down), projected into the tangent plane and smoothed on the mesh.
+    """
+    v = template.vertices if vertices is None else np.asarray(vertices)
+    n = template.vertex_normals(v) if normals is None else normals
+    bd = bone_directions(template, template.regress_joints(v))
+    d = np.einsum("nk,nkc->nc", template.skin_weights, bd[template.skin_indices])
+    d = d + np.float32(droop) * np.array([0.0, 0.0, -1.0], dtype=np.float32)
+    d = smooth(template, d, 4)
+    d -= np.einsum("nc,nc->n", d, n)[:, None] * n
+    bad = np.linalg.norm(d, axis=1) < 1e-4  # comb parallel to the normal (tips): use the projected −X axis
+    if bad.any():
+        alt = np.array([-1.0, 0.0, -0.3]) - (n[bad] @ np.array([-1.0, 0.0, -0.3]))[:, None] * n[bad]
+        d[bad] = alt
+    return (d / (np.linalg.norm(d, axis=1, keepdims=True) + 1e-12)).astype(np.float32)
+
+
+# ---------------------------------------------------------------------- mane region
+@lru_cache(maxsize=4)
+def mane_weight(template) -> np.ndarray:
+    """float32 [N] in [0,1]: where a male lion's mane grows (neck, throat, chest, cheeks and crown behind the
+    eyes, shoulders fading out), soft-edged. Defined on the mean template; valid for every instance."""
+    v = template.vertices.astype(np.float64)
+    parts = vertex_parts(template)
+    lm = _landmark_vertices(template)
+    eye_x = v[lm["eye_l"], 0]
+    w = np.zeros(len(v), dtype=np.float32)
+    w[np.isin(parts, [PART_ID[p] for p in ("neck", "throat")])] = 1.0
+    w[parts == PART_ID["chest"]] = 0.85
+    face = np.isin(parts, [PART_ID["face"], PART_ID["jaw"], PART_ID["ear"]])
+    behind = np.clip((eye_x - 0.02 - v[:, 0]) / 0.05, 0.0, 1.0)  # the ruff frames the face behind the eyes
+    w[face] = np.maximum(w[face], behind[face])
+    shoulder_x = v[parts == PART_ID["neck"], 0].min()
+    torso = np.isin(parts, [PART_ID[p] for p in ("back", "flank", "upper_leg_front")])
+    w[torso] = np.clip(1.0 - (shoulder_x - v[torso, 0]) / 0.18, 0.0, 1.0) * 0.8
+    return np.clip(smooth(template, w, 10), 0.0, 1.0)

@@ -1,0 +1,186 @@
+"""Pinhole camera in the canonical frame (+X forward, +Y left, +Z up, metres), projection and camera samplers.
+
+Image convention: pixel (row r, col c) has its centre at image coordinates (x, y) = (c + 0.5, r + 0.5); x grows
+to the right, y grows downwards. Camera space: +Z is the viewing direction (depth > 0 in front of the camera),
++X image right, +Y image down (OpenCV convention).
+
+Azimuth is measured in the ground plane from +X (camera in front of the head) towards +Y (camera on the animal's
+left side); elevation is the angle above the ground plane (positive: camera looks down).
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import asdict, dataclass, field, replace
+
+import numpy as np
+
+TURNTABLE_AZIMUTHS = (0.0, 60.0, 120.0, 180.0, 240.0, 300.0)
+TURNTABLE_ELEVATION = 15.0
+TURNTABLE_FOV = 35.0
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A look-at pinhole camera.
+
+    azimuth_deg / elevation_deg: direction from target to the eye (degrees, see module docstring).
+    distance: eye–target distance in metres. fov_deg: full vertical (= horizontal, square images) field of view.
+    target: look-at point [3] in the canonical frame (metres). roll_deg: rotation about the viewing axis.
+    """
+
+    azimuth_deg: float = 90.0
+    elevation_deg: float = 15.0
+    distance: float = 3.0
+    fov_deg: float = 40.0
+    target: tuple[float, float, float] = (0.0, 0.0, 0.4)
+    roll_deg: float = 0.0
+
+    # ---- geometry -------------------------------------------------------------------------------------------
+    @property
+    def eye(self) -> np.ndarray:
+        """Camera centre float64 [3], canonical frame, metres."""
+        az, el = math.radians(self.azimuth_deg), math.radians(self.elevation_deg)
+        d = np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
+        return np.asarray(self.target, dtype=np.float64) + self.distance * d
+
+    def rotation(self) -> np.ndarray:
+        """World→camera rotation float64 [3,3]; rows are the camera X (right), Y (down), Z (forward) axes."""
+        fwd = np.asarray(self.target, dtype=np.float64) - self.eye
+        fwd /= np.linalg.norm(fwd)
+        up = np.array([0.0, 0.0, 1.0])
+        if abs(float(fwd @ up)) > 0.999:  # looking straight down/up: pick a stable up vector
+            up = np.array([1.0, 0.0, 0.0])
+        right = np.cross(fwd, up)
+        right /= np.linalg.norm(right)
+        down = np.cross(fwd, right)
+        if self.roll_deg:
+            r = math.radians(self.roll_deg)
+            right, down = (math.cos(r) * right + math.sin(r) * down, -math.sin(r) * right + math.cos(r) * down)
+        return np.stack([right, down, fwd])
+
+    def focal_px(self, res: int) -> float:
+        """Focal length in pixels for a square image of res×res pixels."""
+        return 0.5 * res / math.tan(0.5 * math.radians(self.fov_deg))
+
+    def focal_mm(self, sensor_mm: float = 36.0) -> float:
+        """Equivalent focal length in millimetres for a square sensor of sensor_mm."""
+        return 0.5 * sensor_mm / math.tan(0.5 * math.radians(self.fov_deg))
+
+    def to_camera(self, points: np.ndarray) -> np.ndarray:
+        """Canonical-frame points [...,3] → camera-space points [...,3] (float64)."""
+        p = np.asarray(points, dtype=np.float64) - self.eye
+        return p @ self.rotation().T
+
+    def project(self, points: np.ndarray, res: int) -> tuple[np.ndarray, np.ndarray]:
+        """Canonical points [...,3] → (image xy float64 [...,2] in pixels, depth float64 [...] in metres).
+
+        Points behind the camera get depth ≤ 0 and meaningless xy; callers drop them.
+        """
+        pc = self.to_camera(points)
+        z = pc[..., 2]
+        f = self.focal_px(res)
+        zs = np.where(np.abs(z) < 1e-9, 1e-9, z)
+        xy = np.stack([f * pc[..., 0] / zs + 0.5 * res, f * pc[..., 1] / zs + 0.5 * res], axis=-1)
+        return xy, z
+
+    def rays(self, res: int) -> tuple[np.ndarray, np.ndarray]:
+        """Per-pixel rays: (origin float64 [3], unit directions float32 [res,res,3]) in the canonical frame.
+
+        Cached per (camera, res): the background and the ground shadow both need them. Treat as read-only."""
+        return _rays(self, res)
+
+    def to_dict(self) -> dict:
+        """JSON-able description (for meta.json)."""
+        out = asdict(self)
+        out["target"] = [float(v) for v in self.target]
+        out["eye"] = [float(v) for v in self.eye]
+        return out
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Camera":
+        keys = ("azimuth_deg", "elevation_deg", "distance", "fov_deg", "roll_deg")
+        return cls(**{k: float(d[k]) for k in keys if k in d}, target=tuple(float(v) for v in d["target"]))
+
+
+@functools.lru_cache(maxsize=4)
+def _rays(cam: Camera, res: int) -> tuple[np.ndarray, np.ndarray]:
+    f = cam.focal_px(res)
+    c = ((np.arange(res) + 0.5 - 0.5 * res) / f).astype(np.float32)
+    x, y = np.meshgrid(c, c, indexing="xy")
+    d = np.stack([x, y, np.ones_like(x)], axis=-1) @ cam.rotation().astype(np.float32)
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    d.setflags(write=False)
+    return cam.eye, d
+
+
+def _bounds(points: np.ndarray) -> tuple[np.ndarray, float]:
+    """Centre [3] of the axis-aligned box of points [...,3] and the radius of its bounding sphere."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    lo, hi = p.min(0), p.max(0)
+    return 0.5 * (lo + hi), 0.5 * float(np.linalg.norm(hi - lo))
+
+
+def fit_distance(points: np.ndarray, cam: Camera, fill: float, iters: int = 3) -> Camera:
+    """Move `cam` along its viewing axis so the projected extent of points [...,3] (its larger side, measured
+    from the image centre) spans `fill` of the image."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if len(p) > 4096:  # a strided subset is plenty for an extent
+        p = p[:: len(p) // 4096 + 1]
+    tan_half = math.tan(0.5 * math.radians(cam.fov_deg))
+    for _ in range(iters):
+        pc = cam.to_camera(p)
+        z = np.maximum(pc[:, 2], 1e-3)
+        ext = max(np.abs(pc[:, 0] / z).max(), np.abs(pc[:, 1] / z).max()) / tan_half  # 1 = touches the edge
+        if not np.isfinite(ext) or ext <= 0:
+            break
+        # extent ∝ 1/depth: scale the distance of the scene's centre of mass from the eye
+        zc = float(np.median(z))
+        new_d = max(cam.distance + zc * (ext / fill - 1.0), 1e-2)
+        cam = replace(cam, distance=new_d)
+    return cam
+
+
+def framing_distance(radius: float, fov_deg: float, fill: float) -> float:
+    """Distance at which a sphere of `radius` spans `fill` (0–1] of the image height."""
+    half = math.radians(fov_deg) * 0.5
+    return radius / (fill * math.sin(half))
+
+
+@dataclass(frozen=True)
+class CameraSamplerConfig:
+    """Ranges of the random training camera (uniform in each interval)."""
+
+    elevation_deg: tuple[float, float] = (-5.0, 35.0)
+    fov_deg: tuple[float, float] = (22.0, 60.0)
+    fill: tuple[float, float] = (0.55, 0.95)
+    """projected extent of the animal (its larger side) as a fraction of the image size"""
+    target_jitter: float = 0.08
+    """look-at offset as a fraction of the bounding radius (animal not always centred)"""
+    roll_deg: float = 4.0
+    azimuth_deg: tuple[float, float] = field(default=(0.0, 360.0))
+
+
+def sample_camera(points: np.ndarray, seed: int, config: CameraSamplerConfig = CameraSamplerConfig()) -> Camera:
+    """Random camera framing the animal given by points [...,3] (vertices and/or strand points); seeded."""
+    rng = np.random.default_rng(seed)
+    centre, radius = _bounds(points)
+    az = float(rng.uniform(*config.azimuth_deg)) % 360.0
+    el = float(rng.uniform(*config.elevation_deg))
+    fov = float(rng.uniform(*config.fov_deg))
+    fill = float(rng.uniform(*config.fill))
+    target = centre + rng.normal(size=3) * config.target_jitter * radius
+    roll = float(rng.uniform(-config.roll_deg, config.roll_deg))
+    cam = Camera(az, el, framing_distance(radius, fov, fill), fov, tuple(float(v) for v in target), roll)
+    return fit_distance(points, cam, fill)
+
+
+def turntable_cameras(points: np.ndarray, elevation_deg: float = TURNTABLE_ELEVATION,
+                      fov_deg: float = TURNTABLE_FOV, fill: float = 0.85) -> list[Camera]:
+    """The uniform 6-view turntable (azimuths 0, 60, …, 300 at a fixed elevation) framing points [...,3]."""
+    centre, radius = _bounds(points)
+    tgt = tuple(float(v) for v in centre)
+    # one distance for all six views (the widest view decides), so scale is comparable across the turntable
+    dist = max(fit_distance(points, Camera(az, elevation_deg, framing_distance(radius, fov_deg, fill), fov_deg,
+                                           tgt, 0.0), fill).distance for az in TURNTABLE_AZIMUTHS)
+    return [Camera(az, elevation_deg, dist, fov_deg, tgt, 0.0) for az in TURNTABLE_AZIMUTHS]

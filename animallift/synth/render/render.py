@@ -1,0 +1,187 @@
+"""Render a textured mesh plus explicit strands over a background: `render` and the 6-view `render_turntable`.
+
+Everything is deterministic given its inputs (same seed → same bytes). Run with torch.set_num_threads(1) in
+worker processes: one process per core scales better than intra-op threads for these small kernels.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+
+from .background import Background, BackgroundConfig, make_background
+from .camera import Camera, turntable_cameras
+from .raster import downsample, interpolate, rasterize, sample_texture, vertex_normals
+from .scene import RenderConfig, RenderResult, Strands
+from .shading import (LightView, Lighting, linear_to_srgb, sample_lighting, shade_lambert, srgb_to_linear,
+                      tonemap)
+from .strands import render_strands
+
+__all__ = ["render", "render_turntable", "sample_lighting", "turntable_lighting"]
+
+
+def _f32(a) -> torch.Tensor:
+    return a.to(torch.float32) if torch.is_tensor(a) else torch.from_numpy(np.ascontiguousarray(a, np.float32))
+
+
+def _i64(a) -> torch.Tensor:
+    return a.to(torch.int64) if torch.is_tensor(a) else torch.from_numpy(np.ascontiguousarray(a, np.int64))
+
+
+def render(vertices, faces, uv, uv_faces, texture, strands: Strands | None, camera: Camera,
+           lighting: Lighting | None = None, background: Background | int | str | None = None,
+           res: int | None = None, ssaa: int | None = None, config: RenderConfig = RenderConfig(),
+           seed: int = 0) -> RenderResult:
+    """Render one image.
+
+    vertices float [N,3] (canonical frame, metres, ground z = 0), faces int [F,3], uv float [U,2],
+    uv_faces int [F,3], texture float sRGB [Ht,Wt,3] in [0,1] (UV convention of contracts.md), strands or None.
+    background: a Background made at res·ssaa, an int seed for `make_background`, a kind name (seeded by
+    `seed`), or None for a neutral studio backdrop. res / ssaa override config.res / config.ssaa.
+    seed drives only the sensor grain (and the background when a kind name is given).
+    """
+    res = res or config.res
+    ssaa = ssaa or config.ssaa
+    big = res * ssaa
+    light = lighting or Lighting()
+    v = _f32(vertices)
+    fc = _i64(faces)
+    uvs = _f32(uv)
+    uvf = _i64(uv_faces)
+    tex = _f32(texture)[..., :3]
+
+    vn = vertex_normals(v, fc)
+    if strands is not None:
+        s_pts, s_col, s_wid, s_nrm = strands.tensors()
+        s_col = srgb_to_linear(s_col)
+        if s_nrm is None:
+            s_nrm = _nearest_vertex_normals(v, vn, s_pts[:, 0])
+    else:
+        s_pts = torch.zeros((0, 2, 3))
+    all_pts = torch.cat([v, s_pts.reshape(-1, 3)])
+    lo, hi = all_pts.min(0).values, all_pts.max(0).values
+    lo = torch.minimum(lo, torch.tensor([lo[0], lo[1], 0.0]))  # include the ground contact area
+    centre, radius = 0.5 * (lo + hi), 0.5 * float((hi - lo).norm())
+
+    # --- mesh ---
+    xy, z = camera.project(v.numpy().astype(np.float64), big)
+    screen = torch.from_numpy(np.concatenate([xy, z[:, None]], 1).astype(np.float32))
+    frags = rasterize(screen, fc, big, big)
+    mesh_mask = frags.mask
+    pos = interpolate(frags, fc, v)
+    nrm = interpolate(frags, fc, vn)
+    nrm = nrm / nrm.norm(dim=-1, keepdim=True).clamp(min=1e-9)
+    # convert only the looked-up texels to linear (textures are up to 1024², the image needs a fraction)
+    albedo = srgb_to_linear(sample_texture(tex, interpolate(frags, uvf, uvs)))
+    if strands is not None and s_pts.shape[0]:
+        albedo = albedo * config.mesh_under_fur
+
+    key = LightView(light.key_dir, centre.numpy(), radius, config.shadow_res).build(v, fc, s_pts)
+    texel = 2 * key.radius / key.res
+    key_vis = torch.zeros(mesh_mask.shape)
+    key_vis[mesh_mask] = key.visibility(pos[mesh_mask], light.shadow_softness, bias=2.0 * texel)
+    mesh_rgb = shade_lambert(albedo, nrm, key_vis, light)
+
+    # --- background with the animal's ground shadow ---
+    bg = _background(background, camera, big, seed)
+    bg_rgb = bg.image * _ground_shadow(camera, big, key, v, s_pts, light, centre, radius, config)[..., None] \
+        if bg.ground.max() > 0 else bg.image
+
+    base = torch.where(mesh_mask[..., None], mesh_rgb, bg_rgb)
+    mask = mesh_mask.to(torch.float32)
+    if strands is not None and s_pts.shape[0]:
+        pvis = key.visibility(s_pts.reshape(-1, 3), light.shadow_softness * 0.5, bias=3.0 * texel, taps=3)
+        hair_rgb, trans = render_strands(s_pts, s_col, s_wid, s_nrm, camera, big, frags.depth, light,
+                                         pvis.view(s_pts.shape[:2]), config.hair, config.strand)
+        base = hair_rgb + trans[..., None] * base
+        mask = 1 - trans * (1 - mask)
+
+    rgb = downsample(tonemap(base, light.exposure), ssaa)
+    rgb = linear_to_srgb(rgb)
+    if config.grain > 0:
+        g = torch.Generator().manual_seed(int(seed) & 0x7FFFFFFF)
+        rgb = (rgb + config.grain * torch.randn(rgb.shape, generator=g)).clamp(0, 1)
+    depth = frags.depth.reshape(res, ssaa, res, ssaa).amin(dim=(1, 3))
+    return RenderResult(rgb.numpy().astype(np.float32), downsample(mask, ssaa).numpy().astype(np.float32),
+                        depth.numpy().astype(np.float32))
+
+
+def _nearest_vertex_normals(v: torch.Tensor, vn: torch.Tensor, roots: torch.Tensor) -> torch.Tensor:
+    """Unit normal [M,3] of the mesh vertex nearest to each strand root [M,3] (KD-tree)."""
+    from scipy.spatial import cKDTree
+
+    if roots.shape[0] == 0:
+        return torch.zeros((0, 3))
+    _, idx = cKDTree(v.numpy()).query(roots.numpy(), k=1)
+    return vn[torch.from_numpy(np.asarray(idx, dtype=np.int64))]
+
+
+def _background(background, camera: Camera, big: int, seed: int) -> Background:
+    if isinstance(background, Background):
+        if background.image.shape[0] != big:
+            raise ValueError(f"background is {background.image.shape[0]} px, the render needs {big} px (res·ssaa)")
+        return background
+    if background is None:
+        return make_background(camera, big, 0, kind="studio")
+    if isinstance(background, str):
+        return make_background(camera, big, seed, kind=background)
+    return make_background(camera, big, int(background), BackgroundConfig())
+
+
+def _ground_shadow(camera: Camera, big: int, key: LightView, v, s_pts, light: Lighting, centre, radius,
+                   config: RenderConfig) -> torch.Tensor:
+    """Multiplier [big,big] for background pixels: soft cast shadow of the key light + contact shadow, applied
+    where the camera ray hits the ground plane z = 0."""
+    eye, d = camera.rays(big)
+    d = torch.from_numpy(d.astype(np.float32))
+    eye_t = torch.from_numpy(eye.astype(np.float32))
+    down = d[..., 2] < -1e-4
+    t = -eye_t[2] / torch.where(down, d[..., 2], torch.full_like(d[..., 2], -1.0))
+    g = eye_t + d * t[..., None]
+    g[..., 2] = 0.0
+    out = torch.ones((big, big))
+    if not down.any():
+        return out
+    # Cast shadow: the light-view occupancy, blurred by the penumbra, sampled at the ground point.
+    cast = key.blurred_occupancy(g, sigma_texels=light.shadow_softness * 1.5 + 1.0)
+    # Contact shadow: what is close above the ground, seen from straight above, blurred wide.
+    pts = torch.cat([v, s_pts.reshape(-1, 3)])
+    top = LightView((0.0, 0.0, 1.0), centre.numpy(), radius, 128)
+    q = top.to_map(pts)
+    c, r = q[:, 0].floor().to(torch.int64), q[:, 1].floor().to(torch.int64)
+    ok = (c >= 0) & (c < top.res) & (r >= 0) & (r < top.res)
+    wgt = torch.exp(-pts[:, 2].clamp(min=0) / config.contact_height)
+    occ = torch.zeros(top.res * top.res)
+    occ.scatter_reduce_(0, (r * top.res + c)[ok], wgt[ok], reduce="amax")
+    top.occupancy = occ.view(top.res, top.res)
+    contact = top.blurred_occupancy(g, sigma_texels=max(1.5, 0.03 * top.res))
+    shade = (1 - light.ground_shadow * cast.clamp(0, 1)) * (1 - light.contact * contact.clamp(0, 1))
+    return torch.where(down, shade, out)
+
+
+def turntable_lighting() -> Lighting:
+    """Fixed neutral lighting of the evaluation turntable (key light from above; soft shadows)."""
+    el = math.radians(55)
+    return Lighting(key_dir=(0.5 * math.cos(el), 0.87 * math.cos(el), math.sin(el)), key_intensity=2.2,
+                    sky_color=(0.7, 0.72, 0.78), ground_color=(0.35, 0.33, 0.3), ambient=0.65,
+                    shadow_softness=3.0, ground_shadow=0.5, contact=0.6, exposure=1.0, key_color=(1.0, 0.97, 0.92))
+
+
+def render_turntable(vertices, faces, uv, uv_faces, texture, strands: Strands | None = None,
+                     lighting: Lighting | None = None, background: Background | int | str | None = None,
+                     res: int = 256, ssaa: int = 2, config: RenderConfig = RenderConfig(),
+                     elevation_deg: float = 15.0) -> list[np.ndarray]:
+    """The uniform 6-view turntable (azimuths 0, 60, …, 300°) → list of 6 sRGB float32 [res,res,3] images.
+
+    Deterministic: fixed lighting (`turntable_lighting`), neutral studio backdrop, no sensor grain.
+    """
+    pts = np.asarray(vertices, dtype=np.float64)
+    if strands is not None:
+        pts = np.concatenate([pts, np.asarray(strands.tensors()[0]).reshape(-1, 3)])
+    cams = turntable_cameras(pts, elevation_deg=elevation_deg)
+    cfg = RenderConfig(res=res, ssaa=ssaa, shadow_res=config.shadow_res, mesh_under_fur=config.mesh_under_fur,
+                       grain=0.0, contact_height=config.contact_height, strand=config.strand, hair=config.hair)
+    light = lighting or turntable_lighting()
+    return [render(vertices, faces, uv, uv_faces, texture, strands, cam, light, background, config=cfg).rgb
+            for cam in cams]

@@ -1,0 +1,265 @@
+"""Coat recipes: per species and breed, seeded choices of palette, pattern and markings (dogs and cats here;
+foxes, wolves, bears and lions in texture_coats_wild.py).
+
+A recipe paints base colours into a ``Coat`` (chart texels only); eyes, nose, fur streaks and padding are added
+afterwards by texture.coat_texture. Colours are sRGB in [0,1].
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from animallift.synth import texture_layers as L
+from animallift.synth.noise import Noise3
+from animallift.synth.texture_surface import Surface
+
+C = {  # base swatches (sRGB), jittered per instance
+    "black": (0.055, 0.05, 0.048), "chocolate": (0.30, 0.18, 0.11), "liver": (0.40, 0.22, 0.14),
+    "yellow": (0.86, 0.70, 0.45), "cream": (0.93, 0.87, 0.74), "white": (0.94, 0.93, 0.90),
+    "red": (0.78, 0.42, 0.17), "ginger": (0.86, 0.52, 0.22), "fawn": (0.80, 0.62, 0.42),
+    "tan": (0.72, 0.45, 0.22), "blue": (0.44, 0.46, 0.49), "grey": (0.55, 0.55, 0.54),
+    "brown_tabby": (0.60, 0.48, 0.33), "silver": (0.76, 0.76, 0.74), "seal": (0.22, 0.15, 0.11),
+    "brindle": (0.42, 0.28, 0.16), "sable": (0.58, 0.40, 0.22),
+}
+NOSE = {"black": (0.045, 0.04, 0.04), "pink": (0.84, 0.56, 0.54), "brown": (0.36, 0.22, 0.16),
+        "liver": (0.48, 0.28, 0.22), "grey": (0.30, 0.28, 0.29), "lion": (0.68, 0.42, 0.34)}
+EYES = {"brown": (0.36, 0.20, 0.07), "amber": (0.80, 0.54, 0.14), "blue": (0.48, 0.68, 0.88),
+        "green": (0.50, 0.64, 0.22), "yellow": (0.82, 0.72, 0.22), "copper": (0.82, 0.46, 0.12),
+        "hazel": (0.58, 0.44, 0.18)}
+
+
+def jitter(color, rng: np.random.Generator, amount: float = 0.08) -> np.ndarray:
+    """A colour with per-instance brightness (log-normal) and small per-channel variation, clipped to [0,1]."""
+    c = np.asarray(color, dtype=np.float64) * np.exp(rng.normal(0.0, amount))
+    c = c * np.exp(rng.normal(0.0, amount * 0.35, 3))
+    return np.clip(c, 0.0, 1.0).astype(np.float32)
+
+
+class Coat:
+    """Accumulates the coat colour of the chart texels and the info dict (pattern, palette, markings)."""
+
+    def __init__(self, s: Surface, nz: Noise3, rng: np.random.Generator, pattern: str, base, eye="brown",
+                 nose="black"):
+        self.s, self.nz, self.rng = s, nz, rng
+        self.pattern = pattern
+        self.palette: dict[str, list] = {}
+        self.markings: list[str] = []
+        self.col = np.empty((s.m, 3), dtype=np.float32)
+        self.col[:] = self.swatch("base", base)
+        self.eye = self.swatch("eye", EYES.get(eye, eye), 0.05)
+        self.nose = self.swatch("nose", NOSE.get(nose, nose), 0.05)
+        self.streak = 0.10  # amplitude of the fine fur-direction streaks
+        self.tick = 0.0  # agouti ticking: dark hair tips (0..1)
+        self.tip_light = 0.15  # strand tips lighten by this fraction (groom colours)
+        self.mottle = 0.06
+
+    def swatch(self, name: str, color, amount: float = 0.08) -> np.ndarray:
+        c = jitter(C.get(color, color) if isinstance(color, str) else color, self.rng, amount)
+        self.palette[name] = [round(float(x), 4) for x in c]
+        return c
+
+    def paint(self, marking: str, color, weight: np.ndarray, name: str | None = None) -> None:
+        c = self.swatch(name or marking, color)
+        L.lerp(self.col, c, weight)
+        self.markings.append(marking)
+
+    def shade(self, weight: np.ndarray, factor: float) -> None:
+        """Multiply the colour by ``factor`` where weight = 1 (darker/lighter zones of the same pigment)."""
+        self.col *= (1.0 + (factor - 1.0) * np.clip(weight, 0, 1))[:, None]
+
+    def info(self) -> dict:
+        return {"pattern": self.pattern, "palette": self.palette, "markings": list(self.markings)}
+
+
+def _pick(rng: np.random.Generator, options: dict):
+    names = list(options)
+    p = np.asarray([options[n] for n in names], dtype=np.float64)
+    return names[int(rng.choice(len(names), p=p / p.sum()))]
+
+
+# ------------------------------------------------------------------------------------------------ dogs
+def _white_points(k: Coat, chest=0.8, feet=0.8, blaze=0.3, tail=0.3) -> None:
+    s, nz, r = k.s, k.nz, k.rng
+    if r.random() < chest:
+        k.paint("white_chest", "white", L.bib(s, nz, r.uniform(0.5, 1.0)))
+    if r.random() < feet:
+        k.paint("white_socks", "white", L.socks(s, nz, r.uniform(0.15, 0.8)))
+    if r.random() < blaze:
+        k.paint("blaze", "white", L.blaze(s, nz, r.uniform(0.15, 0.35)))
+    if r.random() < tail:
+        k.paint("white_tail_tip", "white", L.tail_tip(s, nz, r.uniform(0.08, 0.2)))
+
+
+def _black_and_tan(k: Coat, tan="tan") -> None:
+    s, nz = k.s, k.nz
+    k.paint("tan_cheeks", tan, L.cheeks(s, nz), name="tan")
+    k.paint("tan_brows", tan, L.brows(s, nz))
+    k.paint("tan_legs", tan, L.socks(s, nz, k.rng.uniform(0.6, 1.1), 0.15))
+    k.paint("tan_chest", tan, L.bib(s, nz, 0.6) * 0.9)
+    k.paint("tan_underside", tan, L.underside(s, nz, -0.6, 0.15) * 0.8)
+
+
+def dog(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
+    if breed == "labrador":
+        color = _pick(rng, {"yellow": 0.45, "black": 0.35, "chocolate": 0.2})
+        k = Coat(s, nz, rng, f"solid_{color}", color, "brown" if color != "yellow" else "amber",
+                 "black" if color != "chocolate" else "liver")
+        k.shade(L.underside(s, nz), 1.12 if color == "yellow" else 1.05)
+        if color == "yellow":
+            k.shade(L.dorsal(s, nz, 0.4), 0.9)
+    elif breed == "greyhound":
+        color = _pick(rng, {"fawn": 0.25, "black": 0.25, "brindle": 0.2, "blue": 0.15, "white_pied": 0.15})
+        if color == "white_pied":
+            k = Coat(s, nz, rng, "piebald", "white", "brown", "black")
+            k.paint("patches", _pick(rng, {"black": 1, "fawn": 1, "brindle": 1}),
+                    L.patches(s, nz, 4.0, rng.uniform(0.25, 0.5), bias=0.3 * L.dorsal(s, nz, 0.0, 0.4)))
+        else:
+            k = Coat(s, nz, rng, f"solid_{color}", color, "brown", "black" if color != "blue" else "grey")
+            if color == "brindle":
+                k.col[:] = k.swatch("base", "fawn")
+                k.paint("brindle_stripes", "black", L.stripes(s, nz, 22.0, 0.45, 0.02, 0.1, broken=0.4) * 0.85)
+            _white_points(k, 0.5, 0.4, 0.1, 0.1)
+        k.streak = 0.05
+    elif breed == "dachshund":
+        color = _pick(rng, {"red": 0.45, "black_tan": 0.35, "dapple": 0.2})
+        if color == "red":
+            k = Coat(s, nz, rng, "solid_red", "red", "brown", "black")
+            k.shade(L.dorsal(s, nz, 0.5), 0.8)
+        elif color == "black_tan":
+            k = Coat(s, nz, rng, "black_and_tan", "black", "brown", "black")
+            _black_and_tan(k)
+        else:  # merle ("dapple"): ragged dark patches on a diluted base
+            k = Coat(s, nz, rng, "merle", "silver", "blue", "black")
+            k.col[:] = k.swatch("base", (0.55, 0.53, 0.52))
+            k.paint("merle_patches", "black", L.patches(s, nz, 9.0, 0.35, rough=0.8))
+            _black_and_tan(k)
+    elif breed == "bulldog":
+        color = _pick(rng, {"pied": 0.5, "fawn": 0.3, "brindle": 0.2})
+        if color == "pied":
+            k = Coat(s, nz, rng, "piebald", "white", "brown", "black")
+            k.paint("patches", _pick(rng, {"fawn": 2, "brindle": 1, "red": 1}),
+                    L.patches(s, nz, 3.5, rng.uniform(0.25, 0.5), bias=0.25 * L.dorsal(s, nz, 0.0, 0.5)))
+        else:
+            k = Coat(s, nz, rng, f"solid_{color}", "fawn", "brown", "black")
+            if color == "brindle":
+                k.paint("brindle_stripes", "black", L.stripes(s, nz, 20.0, 0.45, 0.02, 0.1, broken=0.4) * 0.8)
+            k.paint("mask", "black", L.muzzle_mask(s, nz, 0.8) * 0.9)
+            _white_points(k, 0.8, 0.5, 0.4, 0.0)
+    elif breed in ("husky", "german_shepherd"):
+        k = _husky(s, nz, rng) if breed == "husky" else _shepherd(s, nz, rng)
+    elif breed == "beagle":
+        k = Coat(s, nz, rng, "tricolour", "tan", "brown", "black")
+        k.paint("saddle", "black", L.dorsal(s, nz, 0.15, 0.2, x_range=(0.05, 0.95), rough=0.5, tail=True))
+        k.paint("white_underside", "white", L.underside(s, nz, -0.2, 0.2))
+        k.paint("white_socks", "white", L.socks(s, nz, rng.uniform(0.8, 1.4)))
+        k.paint("white_muzzle", "white", L.blaze(s, nz, 0.25) + L.cheeks(s, nz, 0.6))
+        k.paint("white_tail_tip", "white", L.tail_tip(s, nz, 0.25))
+    elif breed == "pug":
+        color = _pick(rng, {"fawn": 0.75, "black": 0.25})
+        k = Coat(s, nz, rng, f"{color}_mask" if color == "fawn" else "solid_black", color, "brown", "black")
+        if color == "fawn":
+            k.paint("mask", "black", L.muzzle_mask(s, nz, 1.0))
+            k.paint("dark_ears", "black", L.ear_backs(s, nz) + 0.8 * s.soft("ear"))
+            k.shade(L.dorsal(s, nz, 0.55), 0.85)
+        k.streak = 0.05
+    else:
+        k = Coat(s, nz, rng, "solid", _pick(rng, {"tan": 1, "black": 1, "cream": 1}))
+    return k
+
+
+def _husky(s, nz, rng) -> Coat:
+    top = _pick(rng, {"black": 0.4, "grey": 0.35, "red": 0.25})
+    k = Coat(s, nz, rng, f"husky_{top}", "white", _pick(rng, {"blue": 0.5, "brown": 0.4, "amber": 0.1}),
+             "black" if top != "red" else "liver")
+    topc = {"black": (0.13, 0.12, 0.12), "grey": (0.42, 0.41, 0.40), "red": (0.62, 0.36, 0.18)}[top]
+    cape = L.dorsal(s, nz, -0.25, 0.2, rough=0.35)
+    cape *= 1.0 - L.socks(s, nz, 1.8, 0.2)
+    head = s.soft("face", "ear", iterations=2) * L.dorsal(s, nz, 0.2, 0.25, tail=False)
+    k.paint("cape", topc, np.maximum(cape, head * (1 - L.blaze(s, nz, 0.18))), name="top")
+    k.paint("face_mask_white", "white", L.cheeks(s, nz, 1.0) + L.blaze(s, nz, 0.12, False) * 0.0)
+    hs = float(s.lm["head_scale"])
+    goggles = np.minimum(s.dist(s.lm["eye_l"]), s.dist(s.lm["eye_r"])) / hs
+    k.paint("goggles", topc, L.smoothstep(0.3, 0.18, goggles) * (rng.random() < 0.5), name="top")
+    k.paint("white_underside", "white", L.underside(s, nz, -0.35, 0.15))
+    k.shade(L.dorsal(s, nz, 0.6, 0.2), 0.8)
+    k.tip_light = 0.25
+    return k
+
+
+def _shepherd(s, nz, rng) -> Coat:
+    k = Coat(s, nz, rng, "black_and_tan_saddle", "tan", "brown", "black")
+    k.paint("saddle", "black", L.dorsal(s, nz, 0.0, 0.25, x_range=(-0.1, 1.0), rough=0.4))
+    k.paint("mask", "black", L.muzzle_mask(s, nz, 0.85))
+    k.paint("dark_ears", "black", L.ear_backs(s, nz))
+    k.shade(L.underside(s, nz, -0.3), 1.15)
+    k.tick = 0.3
+    return k
+
+
+# ------------------------------------------------------------------------------------------------ cats
+def _tabby(k: Coat, kind: str, stripe) -> None:
+    s, nz, r = k.s, k.nz, k.rng
+    if kind == "mackerel":
+        w = L.stripes(s, nz, r.uniform(9, 13), r.uniform(0.3, 0.42), 0.025, 0.09)
+    elif kind == "classic":
+        w = L.marble(s, nz, r.uniform(2.5, 4.0), 3.0, 0.35)
+    elif kind == "spotted":
+        w = L.spots(s, r, r.uniform(0.04, 0.06), 0.42, stretch=1.6, nz=nz)
+    else:  # rosetted (Bengal-like)
+        w = L.spots(s, r, r.uniform(0.05, 0.07), 0.5, ring=True, stretch=1.3, nz=nz)
+        k.shade(L.spots(s, np.random.default_rng(0), 0.06, 0.3, nz=nz) * 0, 1.0)
+    w = np.maximum(w, L.dorsal(s, nz, 0.8, 0.1, rough=0.2) * 0.8)  # dorsal stripe
+    k.paint(f"{kind}_tabby", stripe, w * (1 - 0.7 * L.underside(s, nz, -0.4, 0.2)), name="stripe")
+    k.shade(L.underside(s, nz, -0.3, 0.25), 1.2)
+    k.tick = 0.35
+
+
+def cat(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
+    eye = _pick(rng, {"green": 0.4, "yellow": 0.35, "amber": 0.2, "copper": 0.05})
+    if breed == "siamese":
+        k = Coat(s, nz, rng, "colourpoint", "cream", "blue", "brown")
+        k.paint("points", _pick(rng, {"seal": 0.7, (0.45, 0.44, 0.47): 0.3}), L.colourpoints(s, nz), name="point")
+        k.streak = 0.05
+        return k
+    if breed == "british_shorthair":
+        color = _pick(rng, {"blue": 0.75, "black": 0.1, "cream": 0.15})
+        k = Coat(s, nz, rng, f"solid_{color}", color, "copper", "grey" if color == "blue" else "pink")
+        k.streak = 0.05
+        return k
+    options = {"tabby": 0.45, "tortoiseshell": 0.12, "calico": 0.1, "black": 0.1, "white": 0.06,
+               "tuxedo": 0.1, "grey": 0.07}
+    if breed == "persian":
+        options = {"white": 0.3, "cream": 0.15, "grey": 0.2, "calico": 0.15, "tabby": 0.2}
+    if breed == "maine_coon":
+        options = {"tabby": 0.7, "black": 0.1, "tortoiseshell": 0.1, "white_tabby": 0.1}
+    color = _pick(rng, options)
+    if color in ("tabby", "white_tabby"):
+        kind = _pick(rng, {"mackerel": 0.45, "classic": 0.3, "spotted": 0.15, "rosetted": 0.1}) \
+            if breed == "domestic_shorthair" else _pick(rng, {"mackerel": 0.5, "classic": 0.5})
+        tone = _pick(rng, {"brown": 0.5, "silver": 0.2, "red": 0.3})
+        base, stripe = {"brown": ("brown_tabby", (0.16, 0.12, 0.09)), "silver": ("silver", (0.12, 0.12, 0.12)),
+                        "red": ((0.90, 0.62, 0.34), (0.70, 0.34, 0.12))}[tone]
+        k = Coat(s, nz, rng, f"{kind}_tabby_{tone}", base, eye, "pink" if tone == "red" else "brown")
+        _tabby(k, kind, stripe)
+        if color == "white_tabby" or rng.random() < 0.25:
+            k.paint("white_bib", "white", L.bib(s, nz, 0.9))
+            k.paint("white_socks", "white", L.socks(s, nz, rng.uniform(0.1, 0.6)))
+        return k
+    if color in ("tortoiseshell", "calico"):
+        k = Coat(s, nz, rng, color, "black", eye, "pink")
+        orange = L.patches(s, nz, rng.uniform(7, 12), 0.45, rough=0.9)
+        k.paint("orange_patches", "ginger", orange)
+        k.paint("cream_mottle", "cream", L.patches(s, nz, 20.0, 0.12, rough=1.0, salt=9.0) * 0.7)
+        if color == "calico":
+            k.paint("white_patches", "white", L.patches(s, nz, 3.0, 0.45, bias=0.6 * L.underside(s, nz), salt=13.0))
+        return k
+    if color == "tuxedo":
+        k = Coat(s, nz, rng, "tuxedo", "black", eye, "pink")
+        k.paint("white_bib", "white", L.bib(s, nz, 1.0))
+        k.paint("white_socks", "white", L.socks(s, nz, rng.uniform(0.2, 0.7)))
+        k.paint("white_muzzle", "white", L.blaze(s, nz, 0.2) * rng.integers(0, 2) + L.cheeks(s, nz, 0.5) * 0.9)
+        k.paint("white_belly", "white", L.underside(s, nz, -0.4, 0.2))
+        return k
+    base = {"black": "black", "white": "white", "grey": "blue", "cream": "cream"}[color]
+    k = Coat(s, nz, rng, f"solid_{color}", base, eye if color != "white" else _pick(rng, {"blue": 1, "green": 1}),
+             "pink" if color in ("white", "cream") else "grey")
+    return k

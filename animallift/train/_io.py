@@ -1,0 +1,116 @@
+"""Small file helpers for training: OpenImageIO image reads/writes and atomic JSON/text writes.
+
+Every file training produces goes through a temp file in the same folder and ``os.replace``, so a killed run
+never leaves a half-written checkpoint, log or PNG behind.
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from animallift.errors import InputError
+
+
+def read_image_u8(path: str | os.PathLike, channels: int | None = None) -> np.ndarray:
+    """Read an 8-bit image through OpenImageIO -> uint8 [H,W,C] (C = ``channels`` if given).
+
+    A grey image asked for 3 channels is replicated; an RGBA image asked for 3 drops alpha; an image asked for
+    1 channel keeps its first channel. Raises InputError when the file is missing or unreadable.
+    """
+    import OpenImageIO as oiio
+
+    path = str(path)
+    inp = oiio.ImageInput.open(path)
+    if inp is None:
+        raise InputError(f"cannot read image {path}: {oiio.geterror() or 'unreadable'}; regenerate or replace the file")
+    try:
+        pixels = inp.read_image(format=oiio.UINT8)
+    finally:
+        inp.close()
+    if pixels is None:
+        raise InputError(f"cannot decode image {path}; regenerate or replace the file")
+    pixels = np.asarray(pixels, dtype=np.uint8)
+    if pixels.ndim == 2:
+        pixels = pixels[:, :, None]
+    if channels is not None and pixels.shape[2] != channels:
+        if pixels.shape[2] == 1:
+            pixels = np.repeat(pixels, channels, axis=2)
+        elif pixels.shape[2] > channels:
+            pixels = pixels[:, :, :channels]
+        else:
+            raise InputError(f"image {path} has {pixels.shape[2]} channels, expected {channels}")
+    return np.ascontiguousarray(pixels)
+
+
+def write_image_u8(path: str | os.PathLike, pixels: np.ndarray) -> None:
+    """Write uint8 [H,W] or [H,W,C] as an image (format from the suffix) atomically, via OpenImageIO."""
+    import OpenImageIO as oiio
+
+    path = Path(path)
+    pixels = np.ascontiguousarray(pixels, dtype=np.uint8)
+    if pixels.ndim == 2:
+        pixels = pixels[:, :, None]
+    height, width, nchan = pixels.shape
+    tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}{path.suffix}")
+    out = oiio.ImageOutput.create(str(tmp))
+    if out is None:
+        raise InputError(f"cannot write image {path}: {oiio.geterror()}")
+    try:
+        if not out.open(str(tmp), oiio.ImageSpec(width, height, nchan, oiio.UINT8)):
+            raise InputError(f"cannot write image {path}: {out.geterror()}")
+        out.write_image(pixels)
+    finally:
+        out.close()
+    os.replace(tmp, path)
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temp file in the same folder and ``os.replace``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> None:
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def atomic_write_json(path: str | os.PathLike, obj) -> None:
+    """Sorted-key, indented JSON (same object -> same bytes)."""
+    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True) + "\n")
+
+
+def read_json(path: str | os.PathLike, what: str = "file"):
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return json.load(fh)
+    except FileNotFoundError:
+        raise InputError(f"{what} {path} not found") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{what} {path} is not valid JSON ({exc.msg} at line {exc.lineno})") from None
+
+
+def load_npz(path: str | os.PathLike, keys: tuple[str, ...], what: str = "file") -> dict[str, np.ndarray]:
+    """Load the named arrays of an npz with ``allow_pickle=False``; a missing key is an InputError."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            missing = [k for k in keys if k not in data.files]
+            if missing:
+                raise InputError(f"{what} {path} lacks array(s) {', '.join(missing)}; regenerate it")
+            return {k: data[k] for k in keys}
+    except FileNotFoundError:
+        raise InputError(f"{what} {path} not found") from None
+    except ValueError as exc:  # object arrays refuse to load without pickle
+        raise InputError(f"{what} {path} cannot be read without pickle ({exc}); regenerate it") from None

@@ -1,0 +1,220 @@
+"""The AnimalLift network: shared encoder + color token -> geometry head, fur head, texture flow + autoencoder.
+
+    m = build_model(cfg, template)          template: any object with .vertices [N,3], .faces [F,3], .digest
+    enc = m.encode(images)                  images [B,3,R,R] float RGB in [0,1] -> EncoderOutput
+    m.predict_geometry(enc)                 -> vertices [B,N,3] metres, canonical frame (V_mean + dV)
+    m.predict_fur(enc)                      -> offsets [B,Hf,Wf,S-1,3] metres (root-relative, canonical), density [B,Hf,Wf]
+    m.sample_texture_latent(enc, steps, cfg_scale, seed) -> z [B,C,h,w]
+    m.decode_texture(z)                     -> texture [B,3,Ht,Wt] in [0,1]
+    m.losses(batch, stage)                  -> dict of scalar tensors incl. "total" (see `losses`)
+    m.set_stage(stage); m.param_groups(stage, lr)   which parameters train, and at which learning rate
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+from animallift.errors import AnimalLiftError
+
+from . import flow as fm
+from .color import ColorEncoder
+from .config import ModelConfig
+from .encoders import EncoderOutput
+from .flow_unet import FlowUNet
+from .fur_head import FurHead, fur_to_map, split_fur_map
+from .geometry_head import GeometryHead
+from .losses import MeshTopology, ae_loss, fur_loss, mesh_loss, uv_weight
+from .registry import build_encoder
+from .texture_ae import TextureAutoencoder
+
+STAGES = ("ae", "joint")
+
+
+@dataclass
+class TemplateArrays:
+    """The template arrays the model needs (a CanonicalTemplate fits too): vertices float32 [N,3] metres
+    (canonical mean shape), faces int64 [F,3], digest str (topology digest)."""
+    vertices: np.ndarray
+    faces: np.ndarray
+    digest: str
+
+
+class AnimalLiftModel(nn.Module):
+    def __init__(self, cfg: ModelConfig, template):
+        super().__init__()
+        self.cfg = cfg
+        self.template_digest = str(template.digest)
+        verts = torch.as_tensor(np.asarray(template.vertices, dtype=np.float32))
+        d = cfg.encoder.dim
+        self.encoder = build_encoder(cfg.encoder)
+        self.color = (ColorEncoder(d, cfg.color.bins, cfg.color.quantiles, cfg.color.hidden)
+                      if cfg.color.enabled else None)
+        g = cfg.geometry
+        self.geometry = GeometryHead(d, verts, g.blocks, g.heads, g.mlp_ratio, g.score_hidden, g.hidden, g.dropout)
+        self.topology = MeshTopology(np.asarray(template.faces), verts.shape[0])
+        self.register_buffer("template_vertices", verts.clone(), persistent=False)
+        f = cfg.fur
+        self.fur = None
+        self.fur_flow = None
+        self.fur_channels = 3 * (f.strand_points - 1) + 1
+        if f.enabled and not f.flow_matching:
+            self.fur = FurHead(d, f.grid, f.strand_points, f.channels, f.blocks, f.heads, f.init_offset_scale_m)
+        elif f.enabled:
+            self.fur_flow = FlowUNet(self.fur_channels, d, f.flow_channels, cfg.flow.res_blocks, cfg.flow.heads,
+                                     cfg.flow.time_dim, cfg.flow.groups, cfg.flow.self_attention)
+        a = cfg.autoencoder
+        self.ae = TextureAutoencoder(a.resolution, a.latent_channels, a.channels, a.res_blocks)
+        fl = cfg.flow
+        self.flow = FlowUNet(a.latent_channels, d, fl.channels, fl.res_blocks, fl.heads, fl.time_dim, fl.groups,
+                             fl.self_attention)
+
+    # -- inference ------------------------------------------------------------------------------
+    def encode(self, images: torch.Tensor) -> EncoderOutput:
+        """images [B,3,R,R] float RGB in [0,1] -> EncoderOutput(tokens [B,L,D], intermediate [B,Li,D], color)."""
+        tokens, inter = self.encoder(images)
+        color = self.color(images) if self.color is not None else None
+        return EncoderOutput(tokens, inter, color)
+
+    def predict_geometry(self, enc: EncoderOutput) -> torch.Tensor:
+        """-> vertices [B,N,3] float32, metres, canonical frame (zero pose)."""
+        return self.geometry(enc.tokens)[0]
+
+    def predict_fur(self, enc: EncoderOutput, seed: int = 0) -> tuple[torch.Tensor, torch.Tensor]:
+        """-> (offsets [B,Hf,Wf,S-1,3] metres, root-relative, canonical frame; density [B,Hf,Wf] >= 0)."""
+        if self.fur is not None:
+            return self.fur(enc.tokens)
+        if self.fur_flow is None:
+            raise AnimalLiftError("this model has no fur head (config fur.enabled: false); skip the fur stage")
+        g = self.cfg.fur.grid
+        raw = fm.sample(self.fur_flow, enc.context(), (self.fur_channels, g, g), self.cfg.flow.steps, 1.0, seed)
+        return split_fur_map(raw, self.cfg.fur.strand_points, self.cfg.loss.fur_unit_m, density_softplus=False)
+
+    @torch.no_grad()
+    def sample_texture_latent(self, enc: EncoderOutput, steps: int | None = None, cfg_scale: float | None = None,
+                              seed: int = 0) -> torch.Tensor:
+        """-> z [B,C,h,w]: Euler flow sampling from noise (seeded), CFG batched; or one regression pass."""
+        ctx = enc.context()
+        n = self.ae.latent_size
+        shape = (self.ae.latent_channels, n, n)
+        if self.cfg.flow.mode == "regression":
+            return self._regress_latent(ctx)
+        scale = self.cfg.flow.cfg_scale if cfg_scale is None else float(cfg_scale)
+        if self.cfg.flow.cfg_dropout == 0.0:
+            scale = 1.0  # trained without context dropout: the unconditional branch means nothing
+        return fm.sample(self.flow, ctx, shape, steps or self.cfg.flow.steps, scale, seed)
+
+    def _regress_latent(self, ctx: torch.Tensor) -> torch.Tensor:
+        """Ablation "w/o flow matching": the same UNet maps (zeros, t=0, C) straight to z0."""
+        n = self.ae.latent_size
+        z = torch.zeros(ctx.shape[0], self.ae.latent_channels, n, n, device=ctx.device, dtype=ctx.dtype)
+        return self.flow(z, torch.zeros(ctx.shape[0], device=ctx.device, dtype=ctx.dtype), ctx)
+
+    def decode_texture(self, z: torch.Tensor) -> torch.Tensor:
+        """z [B,C,h,w] -> texture [B,3,Ht,Wt] float RGB in [0,1] (UV convention of docs/contracts.md)."""
+        return self.ae.decode(z)
+
+    def encode_texture(self, texture: torch.Tensor) -> torch.Tensor:
+        """texture [B,3,Ht,Wt] in [0,1] -> z [B,C,h,w]."""
+        return self.ae.encode(texture)
+
+    # -- training ------------------------------------------------------------------------------
+    def losses(self, batch: dict[str, torch.Tensor], stage: str = "joint",
+               generator: torch.Generator | None = None) -> dict[str, torch.Tensor]:
+        """Training losses of one batch -> dict of scalar tensors, always with "total".
+
+        batch (float32 unless noted; B samples):
+          image        [B,3,R,R] RGB in [0,1]                          (joint)
+          vertices     [B,N,3] canonical target mesh, metres           (joint)
+          texture      [B,3,Ht,Wt] UV texture in [0,1]                 (ae, joint)
+          uv_mask      [1|B,1,Ht,Wt] bool/float UV occupancy           (ae, joint)
+          fur_offsets  [B,Hf,Wf,S-1,3] metres; fur_density [B,Hf,Wf]; fur_mask [B,Hf,Wf] bool  (joint, if fur)
+        stage "ae": {"ae_recon", "ae_latent", "ae", "total" = ae}.
+        stage "joint": mesh terms {"vert", "edge", "lap", "reg", "mesh"}, fur terms {"fur_offsets",
+          "fur_density", "fur"} (or {"fur_flow", "fur"}), texture {"tex"} (flow MSE or latent regression MSE),
+          "total" = w_mesh mesh + w_fur fur + w_tex tex (10, 1, 1). The AE is used frozen (no grad) to get z0.
+        `generator` seeds the flow noise, t and CFG dropout (None: torch's global RNG)."""
+        L = self.cfg.loss
+        if stage == "ae":
+            recon, z = self.ae(batch["texture"])
+            out = ae_loss(recon, batch["texture"], z, batch["uv_mask"], L.ae_fg_weight, L.ae_latent_l2)
+            out["total"] = out["ae"]
+            return out
+        if stage != "joint":
+            raise AnimalLiftError(f"unknown training stage '{stage}'; use one of {', '.join(STAGES)}")
+        enc = self.encode(batch["image"])
+        verts, dv = self.geometry(enc.tokens)
+        out = mesh_loss(verts, batch["vertices"], dv, self.template_vertices, self.topology, L.lambda_edge,
+                        L.lambda_lap, L.lambda_reg, L.geometric_regularisation)
+        total = L.w_mesh * out["mesh"]
+        ctx = enc.context()
+        if self.fur is not None:
+            off, dens = self.fur(enc.tokens)
+            out.update(fur_loss(off, dens, batch["fur_offsets"], batch["fur_density"], batch["fur_mask"],
+                                L.fur_fg_weight, L.fur_density_weight, L.fur_unit_m))
+            total = total + L.w_fur * out["fur"]
+        elif self.fur_flow is not None:
+            target = fur_to_map(batch["fur_offsets"], batch["fur_density"], L.fur_unit_m)
+            w = 1.0 + (L.fur_fg_weight - 1.0) * batch["fur_mask"].float()[:, None]
+            out["fur_flow"] = fm.flow_matching_loss(self.fur_flow, target, ctx, w, 0.0, generator)
+            out["fur"] = out["fur_flow"]
+            total = total + L.w_fur * out["fur"]
+        with torch.no_grad():
+            z0 = self.ae.encode(batch["texture"])
+        w = uv_weight(batch["uv_mask"], z0.shape[-1], L.flow_fg_weight)
+        if self.cfg.flow.mode == "regression":
+            out["tex"] = fm.weighted_mse(self._regress_latent(ctx), z0, w)
+        else:
+            out["tex"] = fm.flow_matching_loss(self.flow, z0, ctx, w, self.cfg.flow.cfg_dropout, generator)
+        out["total"] = total + L.w_tex * out["tex"]
+        return out
+
+    def set_stage(self, stage: str) -> None:
+        """requires_grad for one training stage: "ae" trains only the autoencoder; "joint" trains everything
+        except the AE and the frozen encoder blocks."""
+        if stage not in STAGES:
+            raise AnimalLiftError(f"unknown training stage '{stage}'; use one of {', '.join(STAGES)}")
+        for p in self.parameters():
+            p.requires_grad_(stage == "joint")
+        for p in self.ae.parameters():
+            p.requires_grad_(stage == "ae")
+        if stage == "joint":
+            self.encoder.freeze()
+            for name in ("cls_token", "pos_embed", "reg_token"):
+                p = getattr(self.encoder.backbone, name, None)
+                if isinstance(p, nn.Parameter):
+                    p.requires_grad_(False)
+
+    def param_groups(self, stage: str, lr: float) -> list[dict]:
+        """Optimizer parameter groups for `stage` (calls set_stage): [{"name", "params", "lr"}]. In "joint" the
+        unfrozen backbone blocks get lr * cfg.encoder.lr_scale (paper 0.1x)."""
+        self.set_stage(stage)
+        if stage == "ae":
+            return [{"name": "ae", "params": list(self.ae.parameters()), "lr": lr}]
+        backbone = self.encoder.backbone_trainable_parameters()
+        ids = {id(p) for p in backbone}
+        rest = [p for p in self.parameters() if p.requires_grad and id(p) not in ids]
+        groups = [{"name": "heads", "params": rest, "lr": lr}]
+        if backbone:
+            groups.append({"name": "encoder_backbone", "params": backbone, "lr": lr * self.cfg.encoder.lr_scale})
+        return groups
+
+    @torch.no_grad()
+    def predict(self, images: torch.Tensor, steps: int | None = None, cfg_scale: float | None = None,
+                seed: int = 0) -> dict[str, torch.Tensor]:
+        """Everything for one batch of photos: vertices, fur offsets/density (if a fur head), z, texture."""
+        enc = self.encode(images)
+        out = {"vertices": self.predict_geometry(enc)}
+        if self.fur is not None or self.fur_flow is not None:
+            out["fur_offsets"], out["fur_density"] = self.predict_fur(enc, seed)
+        out["latent"] = self.sample_texture_latent(enc, steps, cfg_scale, seed)
+        out["texture"] = self.decode_texture(out["latent"])
+        return out
+
+
+def build_model(cfg: ModelConfig, template) -> AnimalLiftModel:
+    """ModelConfig + template (vertices [N,3], faces [F,3], digest) -> AnimalLiftModel (train mode)."""
+    return AnimalLiftModel(cfg, template)

@@ -1,0 +1,296 @@
+"""Typed configuration of the AnimalLift networks, losses and training schedule (yaml -> dataclasses).
+
+`load_config(path)` reads a yaml file whose keys mirror these dataclasses; every unknown key is rejected with
+its yaml path and a "did you mean" hint. Defaults are the CPU configuration (configs/cpu.yaml); the paper's
+values are in configs/paper.yaml. Configs are stored as plain data (`config_to_dict`) with a schema version.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from animallift.errors import AnimalLiftError
+
+SCHEMA_VERSION = 1
+
+
+class ConfigError(AnimalLiftError):
+    """A model/training config file has an unknown key, a wrong type or an invalid value."""
+
+
+@dataclass
+class EncoderConfig:
+    """Image encoder (shared by every head)."""
+    name: str = "efficientnet_lite0"
+    """Registered encoder: "efficientnet_lite0" (default, ImageNet weights from PyPI) or "dinov2_vits14" (paper)."""
+    input_size: int = 256
+    """Side (px) the image is resized to before the backbone (DINOv2 needs a multiple of 14: 252 or 266)."""
+    dim: int = 384
+    """Token width D of every token the encoder emits."""
+    weights: str | None = "package"
+    """efficientnet_lite0: "package" (bundled ImageNet weights) or null (random). dinov2: path of a local
+    checkpoint (timm / torch-hub / facebookresearch key formats), or null to fail with a clear error."""
+    allow_random_init: bool = False
+    """Tests only: accept `weights: null` for dinov2 and start from random weights."""
+    trainable_blocks: int = 2
+    """How many of the last backbone blocks (ViT blocks / EfficientNet stages) train; the rest are frozen."""
+    lr_scale: float = 0.1
+    """Learning-rate multiplier of the trainable backbone blocks (paper: 1e-5 vs 1e-4)."""
+    intermediate_layers: list[int] = field(default_factory=lambda: [3, 5])
+    """1-based ViT blocks (paper: 3, 7) or EfficientNet stages (1..7) whose outputs become intermediate tokens."""
+    intermediate_grid: int = 16
+    """Each intermediate layer is pooled to grid x grid tokens (paper: 16 -> 2 x 256 = 512 tokens)."""
+
+
+@dataclass
+class ColorConfig:
+    """Color token: differentiable per-channel RGB statistics -> 2-layer MLP -> one D token."""
+    enabled: bool = True
+    """Ablation "w/o color embedding" when false (the texture context then has no color token)."""
+    bins: int = 16
+    quantiles: list[float] = field(default_factory=lambda: [0.05, 0.25, 0.5, 0.75, 0.95])
+    hidden: int = 256
+
+
+@dataclass
+class GeometryConfig:
+    """Geometry head: token blocks -> attentive pooling -> MLP -> per-vertex offsets from the mean template."""
+    blocks: int = 2
+    heads: int = 6
+    mlp_ratio: float = 4.0
+    score_hidden: int = 256
+    """Hidden width of the 2-layer attentive-pooling scoring MLP."""
+    hidden: int = 1024
+    """Width of the two hidden layers of the 3-layer output MLP."""
+    dropout: float = 0.1
+
+
+@dataclass
+class FurConfig:
+    """Fur head: token blocks -> sqrt(L) x sqrt(L) map -> UNet-style upsampling decoder -> offsets + density."""
+    enabled: bool = True
+    """Ablation "w/o fur prediction" when false (predict_fur raises, no fur loss)."""
+    grid: int = 128
+    """Fur UV grid side Hf = Wf (paper 512); must be divisible by 2**len(channels)."""
+    strand_points: int = 16
+    """S points per guide strand (root included) -> S-1 root-relative offsets (paper 64)."""
+    blocks: int = 2
+    heads: int = 6
+    channels: list[int] = field(default_factory=lambda: [256, 192, 128, 96, 64])
+    """Decoder widths, one upsampling (x2) stage each (paper: 256,192,128,96,64)."""
+    init_offset_scale_m: float = 0.01
+    """Initial value of the learned output scale (metres per unit of network output)."""
+    flow_matching: bool = False
+    """Ablation "w/ flow matching on fur": the fur map is sampled by a conditional flow instead of regressed."""
+    flow_channels: list[int] = field(default_factory=lambda: [32, 64, 128])
+    """UNet widths of the fur flow (only used when flow_matching)."""
+
+
+@dataclass
+class AutoencoderConfig:
+    """Texture autoencoder: RGB Ht x Wt <-> latent z [C, Ht/f, Wt/f], f = 2**(len(channels)-1)."""
+    resolution: int = 512
+    """Texture side Ht = Wt (paper 1024)."""
+    latent_channels: int = 8
+    channels: list[int] = field(default_factory=lambda: [16, 32, 64, 128, 128])
+    """Widths from full resolution to the latent (mirrored in the decoder); 5 entries = 4 stride-2 stages = 16x."""
+    res_blocks: int = 1
+    """Residual blocks per stage."""
+
+
+@dataclass
+class FlowConfig:
+    """Texture flow: UNet on the AE latent, conditioned on C = [color, intermediate, final] by cross-attention."""
+    mode: str = "flow"
+    """"flow" (paper) or "regression" (ablation "w/o flow matching": the UNet regresses z from C in one pass)."""
+    channels: list[int] = field(default_factory=lambda: [32, 64, 128])
+    """Widths of the symmetric down/up levels; attention at the two deepest levels and the middle."""
+    res_blocks: int = 2
+    """Residual blocks per level going down (one more per level going up, for the skip concat)."""
+    heads: int = 4
+    groups: int = 8
+    """GroupNorm groups (gcd with each width is used, so narrow test nets work)."""
+    time_dim: int = 128
+    cfg_dropout: float = 0.10
+    """Probability that a training sample's context is replaced by zeros (0 = ablation "w/o CFG")."""
+    cfg_scale: float = 3.0
+    steps: int = 50
+    self_attention: bool = True
+
+
+@dataclass
+class LossConfig:
+    """Loss weights. L = w_mesh L_mesh + w_fur L_fur + w_tex L_tex; L_mesh = L_vert + le L_edge + ll L_lap + lr L_reg."""
+    w_mesh: float = 10.0
+    w_fur: float = 1.0
+    w_tex: float = 1.0
+    lambda_edge: float = 1.0
+    lambda_lap: float = 1.0
+    lambda_reg: float = 0.01
+    geometric_regularisation: bool = True
+    """Ablation "w/o geometric regularisation" when false (edge, Laplacian and offset terms dropped)."""
+    fur_fg_weight: float = 2.0
+    fur_density_weight: float = 1.0
+    fur_unit_m: float = 0.01
+    """Offsets are compared in units of this many metres (0.01 = centimetres) so the L1 is O(1) (ours)."""
+    ae_fg_weight: float = 4.0
+    """Weight of UV-foreground texels in the AE reconstruction (background texels weigh 1)."""
+    ae_latent_l2: float = 1e-4
+    flow_fg_weight: float = 2.0
+
+
+@dataclass
+class AugmentConfig:
+    """Image augmentation for the sim-to-real gap (applied by animallift.train)."""
+    color_jitter: float = 0.2
+    blur_p: float = 0.2
+    noise_p: float = 0.2
+    noise_sigma: float = 0.03
+    jpeg_p: float = 0.2
+    jpeg_quality_min: int = 20
+    crop_p: float = 0.5
+    crop_scale_min: float = 0.8
+    occluder_p: float = 0.2
+
+
+@dataclass
+class TrainConfig:
+    """Training schedule (stage 1: AE; stage 2: heads + flow jointly with the AE frozen)."""
+    lr: float = 1e-4
+    weight_decay: float = 0.01
+    warmup_steps: int = 1000
+    ae_steps: int = 60000
+    joint_steps: int = 100000
+    batch_size: int = 16
+    grad_accum: int = 1
+    grad_clip: float = 1.0
+    log_every: int = 50
+    ckpt_every: int = 5000
+    val_every: int = 5000
+    num_workers: int = 0
+    seed: int = 0
+    augment: AugmentConfig = field(default_factory=AugmentConfig)
+
+
+@dataclass
+class ModelConfig:
+    """Everything a model is built from, plus its training schedule."""
+    schema_version: int = SCHEMA_VERSION
+    image_size: int = 256
+    """Side R of the (square) input photo the model is trained on."""
+    encoder: EncoderConfig = field(default_factory=EncoderConfig)
+    color: ColorConfig = field(default_factory=ColorConfig)
+    geometry: GeometryConfig = field(default_factory=GeometryConfig)
+    fur: FurConfig = field(default_factory=FurConfig)
+    autoencoder: AutoencoderConfig = field(default_factory=AutoencoderConfig)
+    flow: FlowConfig = field(default_factory=FlowConfig)
+    loss: LossConfig = field(default_factory=LossConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+
+def _check_type(value: Any, tp: Any, where: str) -> Any:
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        errs = []
+        for a in args:
+            if a is type(None):
+                continue
+            try:
+                return _check_type(value, a, where)
+            except ConfigError as e:
+                errs.append(str(e))
+        raise ConfigError(errs[0] if errs else f"{where}: null is not allowed")
+    if origin is list:
+        (item,) = typing.get_args(tp)
+        if not isinstance(value, list):
+            raise ConfigError(f"{where}: expected a list, got {type(value).__name__} {value!r}")
+        return [_check_type(v, item, f"{where}[{i}]") for i, v in enumerate(value)]
+    if dataclasses.is_dataclass(tp):
+        return _from_dict(tp, value, where)
+    if tp is float and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if tp in (int, float, str, bool):
+        if not isinstance(value, tp) or (tp is int and isinstance(value, bool)):
+            raise ConfigError(f"{where}: expected {tp.__name__}, got {type(value).__name__} {value!r}")
+        return value
+    raise ConfigError(f"{where}: unsupported type {tp}")  # pragma: no cover
+
+
+def _from_dict(cls: type, data: Any, where: str) -> Any:
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where or 'config'}: expected a mapping, got {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    names = [f.name for f in dataclasses.fields(cls)]
+    kwargs = {}
+    for key, value in data.items():
+        path = f"{where}.{key}" if where else str(key)
+        if key not in names:
+            close = difflib.get_close_matches(str(key), names, n=1)
+            hint = f"; did you mean '{close[0]}'?" if close else f"; known keys: {', '.join(names)}"
+            raise ConfigError(f"unknown config key '{path}'{hint}")
+        kwargs[key] = _check_type(value, hints[key], path)
+    return cls(**kwargs)
+
+
+def validate_config(cfg: ModelConfig) -> ModelConfig:
+    """Cross-field checks; raises ConfigError naming the field and the fix."""
+    if cfg.schema_version != SCHEMA_VERSION:
+        raise ConfigError(f"schema_version {cfg.schema_version} is not supported (expected {SCHEMA_VERSION})")
+    if cfg.encoder.name not in ("efficientnet_lite0", "dinov2_vits14"):
+        raise ConfigError(f"encoder.name '{cfg.encoder.name}' unknown; use efficientnet_lite0 or dinov2_vits14")
+    if cfg.encoder.name == "dinov2_vits14" and cfg.encoder.input_size % 14:
+        raise ConfigError(f"encoder.input_size {cfg.encoder.input_size} must be a multiple of 14 for DINOv2 (252 or 266)")
+    if cfg.flow.mode not in ("flow", "regression"):
+        raise ConfigError(f"flow.mode '{cfg.flow.mode}' unknown; use flow or regression")
+    up = 2 ** len(cfg.fur.channels)
+    if cfg.fur.grid % up:
+        raise ConfigError(f"fur.grid {cfg.fur.grid} must be divisible by 2**len(fur.channels) = {up}")
+    if cfg.fur.strand_points < 2:
+        raise ConfigError("fur.strand_points must be >= 2 (root + at least one point)")
+    down = 2 ** (len(cfg.autoencoder.channels) - 1)
+    if cfg.autoencoder.resolution % down:
+        raise ConfigError(f"autoencoder.resolution {cfg.autoencoder.resolution} must be divisible by {down}")
+    latent = cfg.autoencoder.resolution // down
+    if latent % 2 ** (len(cfg.flow.channels) - 1):
+        raise ConfigError(f"latent side {latent} must be divisible by 2**(len(flow.channels)-1)")
+    if cfg.encoder.dim % cfg.geometry.heads or cfg.encoder.dim % cfg.fur.heads:
+        raise ConfigError("encoder.dim must be divisible by geometry.heads and fur.heads")
+    if not 0.0 <= cfg.flow.cfg_dropout < 1.0:
+        raise ConfigError("flow.cfg_dropout must be in [0, 1)")
+    return cfg
+
+
+def config_from_dict(data: dict) -> ModelConfig:
+    """Plain dict (yaml/json) -> validated ModelConfig; unknown keys raise ConfigError."""
+    return validate_config(_from_dict(ModelConfig, data or {}, ""))
+
+
+def config_to_dict(cfg: ModelConfig) -> dict:
+    """ModelConfig -> plain JSON-able dict (inverse of config_from_dict)."""
+    return dataclasses.asdict(cfg)
+
+
+def load_config(path: str | Path) -> ModelConfig:
+    """Read a yaml config (e.g. configs/cpu.yaml); keys left out take the dataclass defaults."""
+    import yaml
+
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file {path} not found; pass one of configs/{{paper,cpu,tiny}}.yaml")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as e:
+        raise ConfigError(f"config file {path} is not valid yaml: {e}".splitlines()[0]) from e
+    try:
+        return config_from_dict(data or {})
+    except ConfigError as e:
+        raise ConfigError(f"{path}: {e}") from None

@@ -1,0 +1,82 @@
+"""Rectified-flow matching with classifier-free guidance, and the Euler sampler.
+
+Convention (paper): t ~ U(0,1), z_t = (1 - t) eps + t z0 (t = 0 is noise, t = 1 data), target v* = z0 - eps.
+Sampling integrates dz/dt = v from t = 0 to 1 with `steps` Euler steps. With guidance s the velocity is
+v = v_uncond + s (v_cond - v_uncond), the unconditional context being all zeros; the two passes run as ONE
+batch of 2B through the network.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import torch
+
+Velocity = Callable[[torch.Tensor, torch.Tensor, torch.Tensor], torch.Tensor]  # (z [B,...], t [B], ctx) -> v
+
+
+def interpolate(z0: torch.Tensor, eps: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+    """z_t = (1-t) eps + t z0, t [B] broadcast over the remaining dims."""
+    tt = t.view(-1, *([1] * (z0.ndim - 1)))
+    return (1.0 - tt) * eps + tt * z0
+
+
+def drop_context(ctx: torch.Tensor, p: float, generator: torch.Generator | None = None) -> torch.Tensor:
+    """Replace each sample's context [B,Lc,D] by zeros with probability p (CFG training)."""
+    if p <= 0.0:
+        return ctx
+    keep = torch.rand(ctx.shape[0], generator=generator, device=ctx.device) >= p
+    return ctx * keep.to(ctx.dtype).view(-1, 1, 1)
+
+
+def flow_matching_loss(net: Velocity, z0: torch.Tensor, ctx: torch.Tensor, weight: torch.Tensor | None = None,
+                       cfg_dropout: float = 0.0, generator: torch.Generator | None = None) -> torch.Tensor:
+    """Weighted MSE between net(z_t, t, C') and v* = z0 - eps.
+
+    z0 [B,C,h,w]; ctx [B,Lc,D]; weight [B or 1,1,h,w] per-position weights (e.g. 1 + (w_fg-1) * UV mask), the
+    loss is sum(w (v - v*)^2) / (sum(w) C). C' is ctx with CFG dropout applied."""
+    b = z0.shape[0]
+    eps = torch.randn(z0.shape, generator=generator, device=z0.device, dtype=z0.dtype)
+    t = torch.rand(b, generator=generator, device=z0.device, dtype=z0.dtype)
+    v = net(interpolate(z0, eps, t), t, drop_context(ctx, cfg_dropout, generator))
+    return weighted_mse(v, z0 - eps, weight)
+
+
+def weighted_mse(pred: torch.Tensor, target: torch.Tensor, weight: torch.Tensor | None) -> torch.Tensor:
+    """sum(w (pred-target)^2) / (sum(w) * C) for [B,C,h,w] tensors; w [B|1,1,h,w] (None: plain mean)."""
+    err = (pred - target).pow(2)
+    if weight is None:
+        return err.mean()
+    w = weight.expand(pred.shape[0], 1, *pred.shape[2:])
+    return (err * w).sum() / (w.sum() * pred.shape[1]).clamp_min(1e-8)
+
+
+def guided_velocity(net: Velocity, z: torch.Tensor, t: torch.Tensor, ctx: torch.Tensor,
+                    scale: float) -> torch.Tensor:
+    """v = v_uncond + s (v_cond - v_uncond), both passes in one batch of 2B (scale 1 -> plain conditional pass)."""
+    if scale == 1.0:
+        return net(z, t, ctx)
+    out = net(torch.cat([z, z]), torch.cat([t, t]), torch.cat([ctx, torch.zeros_like(ctx)]))
+    v_cond, v_uncond = out.chunk(2)
+    return v_uncond + scale * (v_cond - v_uncond)
+
+
+@torch.no_grad()
+def euler_sample(velocity: Callable[[torch.Tensor, torch.Tensor], torch.Tensor], noise: torch.Tensor,
+                 steps: int = 50) -> torch.Tensor:
+    """Integrate dz/dt = velocity(z, t) from t = 0 (z = noise) to t = 1 with uniform Euler steps -> z at t = 1."""
+    z = noise
+    dt = 1.0 / steps
+    for i in range(steps):
+        t = torch.full((z.shape[0],), i * dt, device=z.device, dtype=z.dtype)
+        z = z + dt * velocity(z, t)
+    return z
+
+
+def sample(net: Velocity, ctx: torch.Tensor, shape: tuple[int, ...], steps: int = 50, cfg_scale: float = 3.0,
+           seed: int = 0) -> torch.Tensor:
+    """Draw z [B,*shape] for contexts ctx [B,Lc,D]: noise from torch.Generator(seed) (same seed -> same bytes on
+    one machine), then `steps` Euler steps of the guided velocity."""
+    g = torch.Generator(device="cpu").manual_seed(int(seed))
+    noise = torch.randn((ctx.shape[0], *shape), generator=g).to(device=ctx.device, dtype=ctx.dtype)
+    return euler_sample(lambda z, t: guided_velocity(net, z, t, ctx, cfg_scale), noise, steps)

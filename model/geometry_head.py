@@ -1,0 +1,57 @@
+"""Geometry head: final tokens H [B,L,D] -> canonical vertices V = V_mean + dV [B,N,3] (metres, canonical frame).
+
+2 token-mixing blocks (MHSA + FFN, residual) -> attentive pooling (2-layer scoring MLP, softmax over the L tokens,
+weighted sum) -> 3-layer MLP (GELU, dropout) whose last layer is zero-initialised, so an untrained head outputs
+exactly the mean template.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from .layers import TokenBlock
+
+
+class AttentivePool(nn.Module):
+    """[B,L,D] -> [B,D]: softmax over tokens of a 2-layer scoring MLP, then the weighted sum of the tokens."""
+
+    def __init__(self, dim: int, hidden: int):
+        super().__init__()
+        self.score = nn.Sequential(nn.Linear(dim, hidden), nn.GELU(), nn.Linear(hidden, 1))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        w = self.score(x).softmax(dim=1)  # [B,L,1]
+        return (w * x).sum(dim=1)
+
+
+class GeometryHead(nn.Module):
+    """tokens [B,L,D] -> vertices [B,N,3]. `mean_vertices` [N,3] float32 (metres) is a persistent buffer, so a
+    checkpoint carries the V_mean it was trained with."""
+
+    def __init__(self, dim: int, mean_vertices: torch.Tensor, blocks: int = 2, heads: int = 6,
+                 mlp_ratio: float = 4.0, score_hidden: int = 256, hidden: int = 1024, dropout: float = 0.1):
+        super().__init__()
+        n = mean_vertices.shape[0]
+        self.register_buffer("mean_vertices", mean_vertices.detach().float().clone())
+        self.blocks = nn.ModuleList(TokenBlock(dim, heads, mlp_ratio, dropout) for _ in range(blocks))
+        self.norm = nn.LayerNorm(dim)
+        self.pool = AttentivePool(dim, score_hidden)
+        self.mlp = nn.Sequential(
+            nn.Linear(dim, hidden), nn.GELU(), nn.Dropout(dropout),
+            nn.Linear(hidden, hidden), nn.GELU(), nn.Dropout(dropout),
+            nn.Linear(hidden, 3 * n))
+        nn.init.zeros_(self.mlp[-1].weight)
+        nn.init.zeros_(self.mlp[-1].bias)
+
+    def offsets(self, tokens: torch.Tensor) -> torch.Tensor:
+        """tokens [B,L,D] -> dV [B,N,3] (metres)."""
+        x = tokens
+        for blk in self.blocks:
+            x = blk(x)
+        return self.mlp(self.pool(self.norm(x))).view(tokens.shape[0], -1, 3)
+
+    def forward(self, tokens: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """tokens [B,L,D] -> (vertices [B,N,3], dV [B,N,3])."""
+        dv = self.offsets(tokens)
+        return self.mean_vertices[None] + dv, dv

@@ -1,0 +1,106 @@
+"""The pipeline verbs end to end on the toy registry (cli.main, monkeypatched default registry)."""
+import json
+from pathlib import Path
+
+import pytest
+from engine_toy import toy_pipeline, toy_registry
+
+from animallift import cli
+
+
+@pytest.fixture
+def env(tmp_path, monkeypatch, image):
+    import yaml
+
+    monkeypatch.setattr("animallift.engine.spec.default_registry", toy_registry)
+    pipe = tmp_path / "pipeline.yaml"
+    pipe.write_text(yaml.safe_dump(toy_pipeline(), sort_keys=False))
+    base = ["--pipeline", str(pipe), "--artifacts", str(tmp_path / "art")]
+    return {"base": base, "image": str(image), "out": str(tmp_path / "out"), "tmp": tmp_path}
+
+
+def run_json(capsys, env, *extra):
+    rc = cli.main(["run", env["image"], "-o", env["out"], "--json", *env["base"], *extra])
+    return rc, json.loads(capsys.readouterr().out)
+
+
+def test_run_json_shape_and_statuses(capsys, env):
+    rc, data = run_json(capsys, env)
+    assert rc == 0 and set(data) == {"stages", "outputs"}
+    assert all(set(s) == {"name", "status", "seconds", "key"} for s in data["stages"])
+    assert {s["status"] for s in data["stages"]} == {"computed"}
+    assert {"usd", "texture", "report"} <= set(data["outputs"]) and Path(data["outputs"]["usd"]).is_file()
+    rc, again = run_json(capsys, env)
+    assert {s["status"] for s in again["stages"]} == {"cached"}
+    rc, changed = run_json(capsys, env, "--set", "texture_flow.cfg_scale=2.0")
+    assert [s["name"] for s in changed["stages"] if s["status"] == "computed"] == \
+        ["texture_flow", "ae_decode", "usd_export"]
+
+
+def test_run_text_and_dry(capsys, env):
+    assert cli.main(["run", env["image"], "-o", env["out"], *env["base"]]) == 0
+    out = capsys.readouterr().out
+    assert "texture_flow" in out and "computed" in out and "usd" in out
+    assert cli.main(["run", env["image"], "--dry", *env["base"], "--set", "texture_flow.seed=3"]) == 0
+    out = capsys.readouterr().out
+    assert "texture_flow    would compute" in out and "encode          cached" in out
+
+
+def test_explain_messages(capsys, env):
+    cli.main(["explain", env["image"], *env["base"]])
+    assert "no cache entry (never run on this image)" in capsys.readouterr().out
+    cli.main(["run", env["image"], "-o", env["out"], *env["base"]])
+    capsys.readouterr()
+    cli.main(["explain", env["image"], *env["base"], "--set", "texture_flow.cfg_scale=2.0"])
+    out = capsys.readouterr().out
+    assert "texture_flow    would run: param texture_flow.cfg_scale 3.0→2.0" in out
+    assert "ae_decode       would run: upstream texture_flow key changed" in out
+    assert "usd_export      would run: upstream ae_decode key changed" in out
+    assert "geometry        cached" in out
+
+
+def test_failure_prints_resume_command(capsys, env):
+    bad = env["tmp"] / "bad.bin"
+    bad.write_bytes(b"FAIL" + bytes(64))
+    rc = cli.main(["run", str(bad), env["image"], "-o", env["out"], "--scheduler", "sync", *env["base"],
+                   "--set", "fur.res=4", "--force", "fur"])
+    err = capsys.readouterr().err
+    assert rc == 1
+    assert "stage encode failed: ValueError: toy encoder cannot read this image" in err
+    assert f"resume with: pipeline run {bad} -o {env['out']} --set fur.res=4 --pipeline" in err
+    assert "--force" not in err.split("resume with:")[1]
+
+
+def test_bad_spec_is_one_line_exit_2(capsys, env):
+    assert cli.main(["run", env["image"], *env["base"], "--set", "texture_flow.cfg_scale=high"]) == 2
+    assert capsys.readouterr().err.strip() == \
+        "error: --set texture_flow.cfg_scale: expected float, got str 'high'"
+
+
+def test_status_graph_clean(capsys, env):
+    cli.main(["run", env["image"], "-o", env["out"], *env["base"]])
+    capsys.readouterr()
+    assert cli.main(["status", "--artifacts", env["base"][3], "--verify"]) == 0
+    out = capsys.readouterr().out
+    assert "texture_flow" in out and "1 entries" in out and "corrupt" not in out
+    png = env["tmp"] / "g.png"
+    assert cli.main(["graph", *env["base"], "-o", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("image\n└─ encode [toy_encode]") and png.stat().st_size > 1000
+    assert cli.main(["run", env["image"], "-o", env["out"], *env["base"], "--set", "texture_flow.seed=1"]) == 0
+    assert cli.main(["clean", "--artifacts", env["base"][3], "--unreferenced"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("removed") == 3  # the seed=0 texture_flow, ae_decode, usd_export entries
+    assert cli.main(["status", env["image"], *env["base"], "--set", "texture_flow.seed=1"]) == 0
+    assert "no cache entry" not in capsys.readouterr().out
+
+
+def test_cache_root_resolution(tmp_path, monkeypatch):
+    from animallift.engine.store import resolve_root
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("PIPELINE_ARTIFACTS", raising=False)
+    assert resolve_root() == tmp_path / "artifacts"
+    monkeypatch.setenv("PIPELINE_ARTIFACTS", str(tmp_path / "env"))
+    assert resolve_root() == tmp_path / "env"
+    assert resolve_root(tmp_path / "flag") == tmp_path / "flag"

@@ -1,0 +1,77 @@
+"""The real stages: every registered declaration is well-formed (cheap), and the whole pipeline runs on a
+tiny randomly initialised model through the real code path (configs/tiny.yaml)."""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from animallift.engine.keys import code_digest
+from animallift.engine.params import field_docs
+from animallift.engine.stage import default_registry
+from animallift.stages import IMPLEMENTATIONS
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.parametrize("impl", sorted(IMPLEMENTATIONS))
+def test_declaration_contract(impl):
+    reg = default_registry()
+    decl = reg.get(impl)
+    assert decl.stage == IMPLEMENTATIONS[impl][0]
+    assert all(field_docs(decl.params).values())
+    code_digest(decl.code)  # every declared code module exists
+    decl.params()  # defaults construct
+    if decl.files:
+        assert all(Path(p).is_file() for p in decl.files(decl.params()).values())
+
+
+def test_stage_modules_do_not_import_torch_at_import():
+    import subprocess
+
+    code = ("import sys; from animallift.engine.stage import default_registry; r = default_registry(); "
+            "[r.get(n) for n in r.names()]; assert 'torch' not in sys.modules, 'torch imported'; print('ok')")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+
+
+@pytest.fixture(scope="module")
+def real_run(tmp_path_factory):
+    from animallift.engine import runner
+    from animallift.engine.spec import load_spec
+    from animallift.engine.store import Store
+    from animallift.imaging import write_png
+
+    tmp = tmp_path_factory.mktemp("real")
+    rng = np.random.default_rng(0)
+    img = np.zeros((80, 96, 4), np.float32)
+    img[10:70, 15:85, :3] = rng.random((60, 70, 3))
+    img[10:70, 15:85, 3] = 1.0  # alpha = the animal: encode crops to it
+    write_png(tmp / "cat.png", img)
+    tiny = str(ROOT / "configs" / "tiny.yaml")
+    overrides = [f"{s}.config={tiny}" for s in ("encode", "geometry", "fur", "texture_flow", "ae_decode")]
+    overrides += ["texture_flow.steps=2", "usd_export.preview_res=32"]
+    store = Store(tmp / "artifacts")
+
+    def go(extra=()):
+        spec = load_spec(ROOT / "pipeline.yaml", overrides=overrides + list(extra))
+        return runner.run(spec, [str(tmp / "cat.png")], store, out_dir=tmp / "out")[0]
+    return go
+
+
+def test_real_pipeline_tiny_model(real_run):
+    first = real_run()
+    assert not first.failed, [(r.name, r.reason, r.error) for r in first.failed]
+    assert {r.status for r in first.records.values()} == {"computed"}
+    out = first.outputs
+    assert {"usd", "texture", "preview", "report"} <= set(out)
+    from pxr import Usd, UsdGeom, UsdSkel
+
+    stage = Usd.Stage.Open(out["usd"])
+    prims = list(stage.Traverse())
+    assert any(p.IsA(UsdSkel.Skeleton) for p in prims) and any(p.IsA(UsdGeom.BasisCurves) for p in prims)
+    second = real_run()
+    assert {r.status for r in second.records.values()} == {"cached"}
+    third = real_run(["texture_flow.cfg_scale=2.0"])
+    assert [n for n, r in third.records.items() if r.status == "computed"] == \
+        ["texture_flow", "ae_decode", "usd_export"]
