@@ -7,7 +7,8 @@ toy:  the numpy toy stages of tests/engine/engine_toy.py, enlarged (20k vertices
       in-process: measures the engine itself (planning, hashing, store, dask).
 real: the real stages (pipeline.yaml) with a randomly initialised model from --config, each run a separate
       `pipeline run` process, so a number includes Python start, torch import and model construction: what a
-      user waits for. No trained checkpoint is involved (none exists yet).
+      user waits for. No trained checkpoint is involved (none exists yet). Runs from a snapshot copy of the
+      source (PYTHONPATH), so concurrent edits of the working tree cannot change keys mid-benchmark.
 Each repeat uses a fresh cache directory. Reported: median seconds of each scenario and cold/cached,
 cold/cfg ratios.
 """
@@ -16,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -61,18 +63,33 @@ def bench_toy(repeats: int) -> dict:
     return _summary(times, "toy numpy stages, in-process (engine overhead)")
 
 
+def _snapshot(dest: Path) -> Path:
+    """Copy of the importable source (animallift + stages/ + model/ in place), so that edits to the working
+    tree during the benchmark cannot change code digests (and keys) between the runs being compared."""
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc")
+    shutil.copytree(ROOT / "animallift", dest / "animallift", ignore=ignore)
+    shutil.copytree(ROOT / "stages", dest / "animallift" / "stages", ignore=ignore, dirs_exist_ok=True)
+    shutil.copytree(ROOT / "model", dest / "animallift" / "model", ignore=ignore, dirs_exist_ok=True)
+    shutil.copytree(ROOT / "configs", dest / "configs")
+    shutil.copy(ROOT / "pipeline.yaml", dest / "pipeline.yaml")
+    return dest
+
+
 def bench_real(repeats: int, config: str) -> dict:
-    overrides = [a for s in MODEL_STAGES for a in ("--set", f"{s}.config={Path(config).absolute()}")]
     times = {"cold": [], "cached": [], "cfg_change": []}
     statuses = {}
     with tempfile.TemporaryDirectory() as tmp:
+        snap = _snapshot(Path(tmp) / "src")
+        cfg = snap / "configs" / Path(config).name
+        overrides = [a for s in MODEL_STAGES for a in ("--set", f"{s}.config={cfg}")]
+        env = dict(os.environ, PYTHONPATH=str(snap))
         img = _image(Path(tmp) / "cat.png")
         for r in range(repeats):
             common = [sys.executable, "-m", "animallift.cli", "run", str(img), "-o", f"{tmp}/out", "--json",
-                      "--artifacts", f"{tmp}/art{r}", "--pipeline", str(ROOT / "pipeline.yaml"), *overrides]
+                      "--artifacts", f"{tmp}/art{r}", "--pipeline", str(snap / "pipeline.yaml"), *overrides]
             for name, extra in (("cold", []), ("cached", []), ("cfg_change", ["--set", "texture_flow.cfg_scale=2.0"])):
                 t0 = time.perf_counter()
-                out = subprocess.run(common + extra, capture_output=True, text=True, cwd=ROOT)
+                out = subprocess.run(common + extra, capture_output=True, text=True, cwd=tmp, env=env)
                 times[name].append(time.perf_counter() - t0)
                 if out.returncode != 0:
                     raise SystemExit(f"pipeline run failed:\n{out.stderr}")

@@ -12,6 +12,7 @@ config.json names the sha256 of the weights, so a torn pair is detected on load.
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import os
@@ -122,8 +123,14 @@ def load_checkpoint(directory: str | Path, template, map_location: str | torch.d
         raise CheckpointError(f"{wpath} does not match {CONFIG} (sha256 differs); the checkpoint was torn "
                               "by an interrupted save, re-save it")
     cfg = config_from_dict(meta["config"])
-    model = build_model(cfg, template)
     info = meta.get("encoder_weights")
+    build_cfg = cfg
+    if not info and cfg.encoder.name == "dinov2_vits14":
+        # every encoder tensor is in model.safetensors: do not require the original local weight file
+        build_cfg = copy.deepcopy(cfg)
+        build_cfg.encoder.weights, build_cfg.encoder.allow_random_init = None, True
+    model = build_model(build_cfg, template)
+    model.cfg = cfg
     omitted: tuple[str, ...] = ()
     if info:
         now = _package_weights_info(model)

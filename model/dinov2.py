@@ -1,7 +1,7 @@
 """DINOv2 ViT-S/14 encoder (the paper's), built on timm's `vit_small_patch14_dinov2`, weights from a LOCAL file.
 
 Tokens: the (input_size/14)^2 patch tokens after the final LayerNorm (CLS dropped), projected to D with a linear
-+ LayerNorm (identity-initialised when D == 384 would not be exact, so a projection always exists). Intermediate
++ LayerNorm (always present, also when D = 384, so every encoder has the same trainable adapter). Intermediate
 tokens: the patch tokens after 1-based blocks `intermediate_layers` (paper 3 and 7), each linear + LayerNorm,
 pooled to grid x grid (paper 16 -> 512 tokens). Trainable: the last `trainable_blocks` blocks and the final norm
 (at lr * lr_scale); patch embedding, positional embedding and every earlier block are frozen.
@@ -91,6 +91,9 @@ class DINOv2Encoder(Encoder):
         super().__init__(cfg.input_size, cfg.dim, cfg.lr_scale)
         import timm
 
+        if cfg.weights == "package":
+            raise WeightsError("no pip package ships DINOv2 weights; set encoder.weights to a local "
+                               "dinov2_vits14 checkpoint (or use encoder.name efficientnet_lite0)")
         if cfg.weights is None and not cfg.allow_random_init:
             raise WeightsError("encoder dinov2_vits14 needs local weights: set encoder.weights to the path of "
                                "dinov2_vits14_pretrain.pth (torch-hub/facebookresearch) or a timm checkpoint")

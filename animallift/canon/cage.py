@@ -34,7 +34,7 @@ class CageParams:
     ear_droop: float = 0.0
     neck_length: float = 1.0
     neck_thickness: float = 1.0
-    neck_raise: float = -0.12
+    neck_raise: float = -0.22
     """Head carriage: rotation (radians) of neck + head about the withers; positive lifts the head."""
     body_length: float = 1.0
     body_girth: float = 1.0
@@ -69,23 +69,23 @@ class Cage:
 # 11..13 skull, 14..16 muzzle. Values sculpted by eye against dog proportions (withers ≈ 0.6 m).
 _BODY = np.array([
     # x,     z,     w,     h_up,  h_down
-    [-0.370, 0.470, 0.066, 0.064, 0.064],   # 0 rump end (capped, tail leaves from its centre)
-    [-0.325, 0.478, 0.104, 0.098, 0.106],   # 1
+    [-0.370, 0.474, 0.066, 0.064, 0.064],   # 0 rump end (capped, tail leaves from its centre)
+    [-0.325, 0.480, 0.104, 0.098, 0.106],   # 1
     [-0.250, 0.484, 0.120, 0.104, 0.118],   # 2 hips
     [-0.160, 0.488, 0.114, 0.100, 0.104],   # 3 loin / waist
     [-0.070, 0.492, 0.120, 0.102, 0.122],   # 4
     [0.020, 0.496, 0.130, 0.104, 0.146],    # 5 ribs
     [0.110, 0.500, 0.132, 0.104, 0.164],    # 6 chest
-    [0.195, 0.510, 0.124, 0.102, 0.156],    # 7 shoulders
-    [0.270, 0.548, 0.102, 0.090, 0.112],    # 8 neck base
-    [0.328, 0.610, 0.084, 0.076, 0.086],    # 9 neck
-    [0.374, 0.676, 0.076, 0.068, 0.072],    # 10 throat
-    [0.420, 0.736, 0.074, 0.072, 0.066],    # 11 back of skull
-    [0.476, 0.762, 0.080, 0.074, 0.066],    # 12 skull (ears)
-    [0.532, 0.752, 0.068, 0.060, 0.060],    # 13 stop / eyes
-    [0.578, 0.735, 0.050, 0.040, 0.050],    # 14 muzzle
-    [0.624, 0.725, 0.041, 0.035, 0.043],    # 15 muzzle
-    [0.662, 0.719, 0.032, 0.029, 0.035],    # 16 nose
+    [0.195, 0.510, 0.124, 0.104, 0.156],    # 7 shoulders
+    [0.268, 0.545, 0.104, 0.094, 0.116],    # 8 neck base
+    [0.322, 0.600, 0.088, 0.080, 0.092],    # 9 neck
+    [0.366, 0.660, 0.082, 0.074, 0.080],    # 10 throat
+    [0.410, 0.716, 0.082, 0.080, 0.074],    # 11 back of skull
+    [0.466, 0.742, 0.088, 0.082, 0.074],    # 12 skull (ears)
+    [0.524, 0.734, 0.076, 0.068, 0.070],    # 13 stop / eyes
+    [0.572, 0.716, 0.058, 0.046, 0.060],    # 14 muzzle
+    [0.618, 0.706, 0.049, 0.041, 0.053],    # 15 muzzle
+    [0.656, 0.700, 0.040, 0.035, 0.044],    # 16 nose
 ])
 _TORSO = range(0, 8)
 _NECK = range(8, 11)
@@ -117,23 +117,23 @@ _FRONT_ATTACH = (6, 1)   # faces between ring 6 and 7, angular face 1 (30°–60
 _HIND_ATTACH = (1, 1)    # between ring 1 and 2
 # Ears: rings (dz above the attach face centroid, dy outward, ax front-back, ay width).
 _EAR = np.array([
-    [0.038, 0.006, 0.012, 0.026],
-    [0.075, 0.012, 0.009, 0.019],
-    [0.105, 0.016, 0.007, 0.013],
+    [0.042, 0.006, 0.017, 0.027],
+    [0.078, 0.012, 0.011, 0.020],
+    [0.110, 0.016, 0.007, 0.013],
 ])
-_EAR_ATTACH = (12, 4)     # between skull rings 12 and 13, angular face 4 (120°–150°, upper left)
+_EAR_ATTACH = (11, 4)     # between skull rings 11 and 12, angular face 4 (120°–150°, upper left)
 # Tail: rings (dx back from the rump cap centre, dz, half-size); almost horizontal with a slight droop (SMAL).
 _TAIL = np.array([
-    [0.030, -0.004, 0.024],
-    [0.070, -0.012, 0.021],
-    [0.110, -0.022, 0.019],
-    [0.150, -0.034, 0.017],
-    [0.190, -0.047, 0.015],
-    [0.230, -0.060, 0.0135],
-    [0.270, -0.073, 0.012],
-    [0.310, -0.086, 0.0105],
-    [0.350, -0.098, 0.009],
-    [0.385, -0.108, 0.007],
+    [0.030, -0.004, 0.033],
+    [0.070, -0.012, 0.029],
+    [0.110, -0.022, 0.026],
+    [0.150, -0.034, 0.023],
+    [0.190, -0.047, 0.021],
+    [0.230, -0.060, 0.019],
+    [0.270, -0.073, 0.017],
+    [0.310, -0.086, 0.015],
+    [0.350, -0.098, 0.013],
+    [0.385, -0.108, 0.010],
 ])
 
 

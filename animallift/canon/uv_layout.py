@@ -5,7 +5,7 @@ inner back line; ear and tail tubes cut along their inner/under side; small caps
 tail tips) flattened by projection. Every chart is unwrapped isometrically from the mean cage (u = arc length
 around the tube, v = arc length along it, both in metres), so texel density is uniform by construction; charts
 are then packed by a deterministic raster packer (fixed order, no randomness) into [0,1]^2 with a gap of
-at least one packer cell (1/256 of the square) between charts. The fine mesh inherits
+at least two packer cells (2/256 of the square) between charts. The fine mesh inherits
 UVs bilinearly from its cage face (Catmull–Clark corner parameters), so seams fall exactly on cage edges.
 """
 from __future__ import annotations
@@ -178,7 +178,7 @@ def _chart_mask(faces: dict, scale: float, rot: int):
         # polygon() misses sliver-thin quads: mark their corners too
         mask[np.clip(np.round(q[:, 1] + 1).astype(int), 0, mask.shape[0] - 1),
              np.clip(np.round(q[:, 0] + 1).astype(int), 0, mask.shape[1] - 1)] = True
-    return binary_dilation(mask, iterations=1), lo, lo2
+    return binary_dilation(mask, iterations=2), lo, lo2
 
 
 def _rot(q: np.ndarray, rot: int) -> np.ndarray:

@@ -50,6 +50,14 @@ class _FIDInceptionE(tvi.InceptionE):
 
 def build_fid_inception(state_dict: dict[str, torch.Tensor]) -> torch.nn.Module:
     """Inception3 with the FID blocks and the given pytorch-fid state dict, eval mode."""
+    net = fid_inception_architecture()
+    net.load_state_dict(state_dict, strict=True)
+    net.fc = torch.nn.Identity()
+    return net.eval()
+
+
+def fid_inception_architecture() -> torch.nn.Module:
+    """The FID Inception-v3 layout (random weights; its state-dict keys are pytorch-fid's)."""
     net = tvi.Inception3(num_classes=1008, aux_logits=False, init_weights=False)
     net.Mixed_5b = _FIDInceptionA(192, pool_features=32)
     net.Mixed_5c = _FIDInceptionA(256, pool_features=64)
@@ -60,9 +68,7 @@ def build_fid_inception(state_dict: dict[str, torch.Tensor]) -> torch.nn.Module:
     net.Mixed_6e = _FIDInceptionC(768, channels_7x7=192)
     net.Mixed_7b = _FIDInceptionE(1280, max_pool=False)
     net.Mixed_7c = _FIDInceptionE(2048, max_pool=True)
-    net.load_state_dict(state_dict, strict=True)
-    net.fc = torch.nn.Identity()
-    return net.eval()
+    return net
 
 
 @torch.inference_mode()

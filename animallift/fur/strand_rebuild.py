@@ -42,6 +42,15 @@ class Strands:
     def __len__(self) -> int:
         return int(self.points.shape[0])
 
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """The fields as plain arrays (for an npz codec: ``np.savez(f, **s.to_arrays())``)."""
+        return {name: getattr(self, name) for name in self.__dataclass_fields__}
+
+    @classmethod
+    def from_arrays(cls, arrays) -> "Strands":
+        """Inverse of :meth:`to_arrays` (accepts an ``np.load(..., allow_pickle=False)`` result)."""
+        return cls(**{name: np.asarray(arrays[name]) for name in cls.__dataclass_fields__})
+
 
 def taper_widths(root_width: np.ndarray | float, points_per_strand: int, tip_ratio: float = 0.1) -> np.ndarray:
     """Widths tapering linearly from ``root_width`` (metres; scalar or [M]) at the root to ``tip_ratio`` × root

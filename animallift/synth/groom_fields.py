@@ -162,6 +162,6 @@ def mane_weight(template) -> np.ndarray:
     behind = np.clip((eye_x - 0.02 - v[:, 0]) / 0.05, 0.0, 1.0)  # the ruff frames the face behind the eyes
     w[face] = np.maximum(w[face], behind[face])
     shoulder_x = v[parts == PART_ID["neck"], 0].min()
-    torso = np.isin(parts, [PART_ID[p] for p in ("back", "flank", "upper_leg_front")])
-    w[torso] = np.clip(1.0 - (shoulder_x - v[torso, 0]) / 0.18, 0.0, 1.0) * 0.8
+    torso = np.isin(parts, [PART_ID[p] for p in ("back", "flank")])
+    w[torso] = np.clip(1.0 - (shoulder_x - v[torso, 0]) / 0.15, 0.0, 1.0) * 0.7
     return np.clip(smooth(template, w, 10), 0.0, 1.0)

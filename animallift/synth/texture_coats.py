@@ -116,7 +116,7 @@ def dog(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
             k = Coat(s, nz, rng, f"solid_{color}", color, "brown", "black" if color != "blue" else "grey")
             if color == "brindle":
                 k.col[:] = k.swatch("base", "fawn")
-                k.paint("brindle_stripes", "black", L.stripes(s, nz, 22.0, 0.45, 0.02, 0.1, broken=0.4) * 0.85)
+                k.paint("brindle_stripes", (0.2, 0.13, 0.08), L.stripes(s, nz, 30.0, 0.4, 0.015, 0.12, broken=0.5) * 0.75)
             _white_points(k, 0.5, 0.4, 0.1, 0.1)
         k.streak = 0.05
     elif breed == "dachshund":
@@ -141,7 +141,7 @@ def dog(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
         else:
             k = Coat(s, nz, rng, f"solid_{color}", "fawn", "brown", "black")
             if color == "brindle":
-                k.paint("brindle_stripes", "black", L.stripes(s, nz, 20.0, 0.45, 0.02, 0.1, broken=0.4) * 0.8)
+                k.paint("brindle_stripes", (0.2, 0.13, 0.08), L.stripes(s, nz, 30.0, 0.4, 0.015, 0.12, broken=0.5) * 0.7)
             k.paint("mask", "black", L.muzzle_mask(s, nz, 0.8) * 0.9)
             _white_points(k, 0.8, 0.5, 0.4, 0.0)
     elif breed in ("husky", "german_shepherd"):
@@ -172,10 +172,10 @@ def _husky(s, nz, rng) -> Coat:
              "black" if top != "red" else "liver")
     topc = {"black": (0.13, 0.12, 0.12), "grey": (0.42, 0.41, 0.40), "red": (0.62, 0.36, 0.18)}[top]
     cape = L.dorsal(s, nz, -0.25, 0.2, rough=0.35)
-    cape *= 1.0 - L.socks(s, nz, 1.8, 0.2)
+    cape *= 1.0 - L.socks(s, nz, 1.15, 0.2)
     head = s.soft("face", "ear", iterations=2) * L.dorsal(s, nz, 0.2, 0.25, tail=False)
     k.paint("cape", topc, np.maximum(cape, head * (1 - L.blaze(s, nz, 0.18))), name="top")
-    k.paint("face_mask_white", "white", L.cheeks(s, nz, 1.0) + L.blaze(s, nz, 0.12, False) * 0.0)
+    k.paint("face_mask_white", "white", L.cheeks(s, nz, 1.0))
     hs = float(s.lm["head_scale"])
     goggles = np.minimum(s.dist(s.lm["eye_l"]), s.dist(s.lm["eye_r"])) / hs
     k.paint("goggles", topc, L.smoothstep(0.3, 0.18, goggles) * (rng.random() < 0.5), name="top")
@@ -206,7 +206,6 @@ def _tabby(k: Coat, kind: str, stripe) -> None:
         w = L.spots(s, r, r.uniform(0.04, 0.06), 0.42, stretch=1.6, nz=nz)
     else:  # rosetted (Bengal-like)
         w = L.spots(s, r, r.uniform(0.05, 0.07), 0.5, ring=True, stretch=1.3, nz=nz)
-        k.shade(L.spots(s, np.random.default_rng(0), 0.06, 0.3, nz=nz) * 0, 1.0)
     w = np.maximum(w, L.dorsal(s, nz, 0.8, 0.1, rough=0.2) * 0.8)  # dorsal stripe
     k.paint(f"{kind}_tabby", stripe, w * (1 - 0.7 * L.underside(s, nz, -0.4, 0.2)), name="stripe")
     k.shade(L.underside(s, nz, -0.3, 0.25), 1.2)
@@ -246,7 +245,7 @@ def cat(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
         return k
     if color in ("tortoiseshell", "calico"):
         k = Coat(s, nz, rng, color, "black", eye, "pink")
-        orange = L.patches(s, nz, rng.uniform(7, 12), 0.45, rough=0.9)
+        orange = L.patches(s, nz, rng.uniform(7, 12) if color == "tortoiseshell" else rng.uniform(4, 6), 0.45, rough=0.9)
         k.paint("orange_patches", "ginger", orange)
         k.paint("cream_mottle", "cream", L.patches(s, nz, 20.0, 0.12, rough=1.0, salt=9.0) * 0.7)
         if color == "calico":

@@ -21,9 +21,21 @@ def lerp(col: np.ndarray, color, w: np.ndarray) -> np.ndarray:
     return col
 
 
+_BANDS = (6.0, 20.0, 45.0)
+
+
 def edge_noise(s: Surface, nz: Noise3, freq: float = 40.0, octaves: int = 3, salt: float = 0.0) -> np.ndarray:
-    """float32 [M] ≈ N(0, 0.3): a lattice fBm used to roughen marking boundaries (seam-free)."""
-    return s.field(lambda q: nz.fbm(q + np.float32(salt), freq, octaves))
+    """float32 [M] ≈ N(0, 0.3): a lattice fBm used to roughen marking boundaries (seam-free).
+
+    For speed, requests share a small per-coat bank: the band nearest ``freq`` (log scale) and one of two
+    decorrelated variants chosen by ``salt``; ``octaves`` is fixed per band (3).
+    """
+    band = min(_BANDS, key=lambda b: abs(np.log(b / freq)))
+    key = (id(s), band, int(salt) % 2)
+    bank = nz.__dict__.setdefault("_bank", {})
+    if key not in bank:
+        bank[key] = s.field(lambda q: nz.fbm(q + np.float32(13.0 * key[2]), band, 3))
+    return bank[key]
 
 
 def underside(s: Surface, nz: Noise3, level: float = -0.25, width: float = 0.25, rough: float = 0.25) -> np.ndarray:

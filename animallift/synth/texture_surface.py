@@ -15,7 +15,7 @@ from animallift.canon.parts import PART_ID
 from animallift.canon.skeleton import JOINT_NAMES
 from animallift.synth import groom_fields as gf
 
-LATTICE_K = 4
+LATTICE_K = 3
 
 
 @lru_cache(maxsize=8)
@@ -73,8 +73,14 @@ class Surface:
         self.k = k
         w, _ = _lattice_weights(k)
         tri = self.v[template.faces]  # [F,3,3]
-        self.lattice_points = np.einsum("qk,fkc->fqc", w, tri).reshape(-1, 3)
-        self._li, self._lw = _lattice_interp(self.face, self.bary, k)
+        pts = np.einsum("qk,fkc->fqc", w, tri).reshape(-1, 3)
+        # lattice points on shared edges/corners repeat across faces: evaluate each distinct 3-D point once
+        key = np.round(pts.astype(np.float64) * 1e6).astype(np.int64)
+        _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+        self.lattice_points = pts[first]
+        li, self._lw = _lattice_interp(self.face, self.bary, k)
+        self._li = inverse.reshape(-1)[li]
+        self._soft: dict = {}
 
     @staticmethod
     def _unit(x: np.ndarray) -> np.ndarray:
@@ -99,7 +105,10 @@ class Surface:
 
     def soft(self, *names: str, iterations: int = 3) -> np.ndarray:
         """float32 [M] in [0,1]: soft indicator of the named parts (smoothed on the mesh, no seams)."""
-        return self.from_vertices(gf.part_indicator(self.t, names, iterations))
+        key = (names, iterations)
+        if key not in self._soft:
+            self._soft[key] = self.from_vertices(gf.part_indicator(self.t, names, iterations))
+        return self._soft[key]
 
     def is_part(self, *names: str) -> np.ndarray:
         """bool [M]: texels whose face belongs to one of the named parts."""

@@ -11,8 +11,8 @@ from _eval_data import fake_template, write_tiny_dataset
 from animallift.cli import main
 from animallift.evaluate.data import EvalDataset
 from animallift.evaluate.geometry import ChamferConfig
-from animallift.evaluate.optional_weights import (CLIP_ARCHIVE, LPIPS_BACKBONE, LPIPS_LINEAR, OptionalMetrics,
-                                                  frechet_distance)
+from animallift.evaluate.optional_weights import (CLIP_ARCHIVE, INCEPTION, LPIPS_BACKBONE, LPIPS_LINEAR,
+                                                  OptionalMetrics, frechet_distance)
 from animallift.evaluate.predictors import MeanTemplatePredictor, Prediction, TrainingMeans
 from animallift.evaluate.suite import EvalOptions, ViewMetrics, evaluate_dataset
 
@@ -39,7 +39,7 @@ def test_model_and_robustness_rows(tmp_path, tmpl, monkeypatch, capsys):
     assert rc == 0
     rows = json.loads(capsys.readouterr().out)["rows"]
     conds = {(r["method"], r["condition"]) for r in rows}
-    assert {("model", c) for c in ("clean", "brightness", "jpeg", "noise", "motion_blur", "view_0")} <= conds
+    assert {("model", c) for c in ("clean", "brightness", "jpeg", "noise", "motion_blur", "view_90")} <= conds
     model = next(r for r in rows if r["method"] == "model" and r["condition"] == "clean")
     for k in ("cd_l1", "l1_hair_cm", "tex_l1", "psnr", "ssim"):
         assert np.isfinite(model[k]), k
@@ -119,7 +119,7 @@ def test_optional_metrics_load_local_files(tmp_path):
     (tmp_path / "clip").mkdir()
     torch.jit.save(torch.jit.script(TinyClip()), str(tmp_path / CLIP_ARCHIVE))
     m = OptionalMetrics(tmp_path)
-    assert m.status["lpips"] == "ok" and m.status["mv_clip"] == "ok"
+    assert m.status["lpips"] == "ok" and m.status["mv_clip"] == "ok" and "not found" in m.status["patch_fid"]
     rng = np.random.default_rng(0)
     a, b = (rng.integers(0, 255, (96, 96, 3), dtype=np.uint8) for _ in range(2))
     same = m.per_sample(a, [a, a])
@@ -127,6 +127,23 @@ def test_optional_metrics_load_local_files(tmp_path):
     assert m.per_sample(a, [b])["lpips"] > 0
     m.per_sample(b, [a, b])
     assert np.isfinite(m.set_level()["fid_clip"])
+    assert m.set_level("other_method") == {}
+
+
+@pytest.mark.slow
+def test_patch_fid_with_local_inception_file(tmp_path):
+    """pytest-fid-format Inception state dict (random weights: plumbing only); ~1 min on the shared CPU."""
+    from animallift.evaluate._inception_fid import fid_inception_architecture
+
+    (tmp_path / "inception").mkdir()
+    torch.save(fid_inception_architecture().state_dict(), tmp_path / INCEPTION)
+    m = OptionalMetrics(tmp_path, patches=2)
+    assert m.status["patch_fid"] == "ok"
+    rng = np.random.default_rng(0)
+    a, b = (rng.integers(0, 255, (96, 96, 3), dtype=np.uint8) for _ in range(2))
+    m.per_sample(a, [b])
+    m.per_sample(b, [a])
+    assert np.isfinite(m.set_level()["patch_fid"])
 
 
 def test_frechet_distance():
@@ -134,3 +151,20 @@ def test_frechet_distance():
     x = rng.standard_normal((200, 4))
     assert frechet_distance(x, x) == pytest.approx(0.0, abs=1e-6)
     assert frechet_distance(x, x + 2.0) == pytest.approx(16.0, rel=1e-6)   # mean shift of 2 in 4 dims
+
+
+@pytest.mark.slow
+def test_real_turntable_renders_feed_the_view_metrics(tmp_path, tmpl):
+    """The real renderer + EfficientNet + NIQE on the stand-in template (minutes on the shared CPU)."""
+    from animallift.evaluate.render_views import AssetRenderer, RenderSettings
+    from animallift.evaluate.semantic import SemanticScorer
+
+    data = write_tiny_dataset(tmp_path / "data", tmpl, n_train=2, n_test=1)
+    ds = EvalDataset(data)
+    means = TrainingMeans.from_dataset(ds, "train", tmpl.vertices)
+    vm = ViewMetrics(AssetRenderer(tmpl, RenderSettings(res=224, ssaa=1)), SemanticScorer())
+    res = evaluate_dataset(ds, "test", [MeanTemplatePredictor(means)], tmpl,
+                           EvalOptions(chamfer=ChamferConfig(n_points=500)), vm, progress=False)
+    row = next(r for r in res.summary if r["method"] == "mean_template")
+    assert 0.0 <= row["cat_agree_coarse"] <= 1.0 and np.isfinite(row["niqe"]) and -1 <= row["feat_cos"] <= 1
+    assert res.sheet[0][1].shape == (224, 224, 3)

@@ -147,3 +147,13 @@ def test_vectorised_speed(animal):
     s = rebuild_strands((face, bary, valid), animal.vertices, animal.faces, offsets, np.ones((res, res)), valid)
     root_skin_weights(s.face, s.bary, animal.faces, animal.skin_indices, animal.skin_weights, num_joints=35)
     assert len(s) == res * res and time.perf_counter() - t < 5.0
+
+
+def test_strands_roundtrip_through_npz(tmp_path, animal, lookup, maps):
+    from animallift.fur.strand_rebuild import Strands
+    s = rebuild_strands(lookup, animal.vertices, animal.faces, *maps)
+    np.savez(tmp_path / "s.npz", **s.to_arrays())
+    with np.load(tmp_path / "s.npz", allow_pickle=False) as f:
+        back = Strands.from_arrays(f)
+    for name, value in s.to_arrays().items():
+        assert np.array_equal(getattr(back, name), value) and getattr(back, name).dtype == value.dtype

@@ -68,3 +68,20 @@ def test_torn_or_missing_checkpoint(tiny_cfg, template, tmp_path):
     with pytest.raises(CheckpointError, match="sha256 differs"):
         load_checkpoint(tmp_path, template)
     assert not list(tmp_path.glob(".*.tmp"))  # no temp files left behind
+
+
+def test_dinov2_checkpoint_is_self_contained(tiny_cfg, template, tmp_path):
+    import timm
+    src = timm.create_model("vit_small_patch14_dinov2", pretrained=False, img_size=28, num_classes=0)
+    wfile = tmp_path / "dinov2_local.pth"
+    torch.save(src.state_dict(), wfile)
+    tiny_cfg.encoder.name, tiny_cfg.encoder.input_size = "dinov2_vits14", 28
+    tiny_cfg.encoder.weights, tiny_cfg.encoder.intermediate_layers = str(wfile), [3, 7]
+    m = build_model(tiny_cfg, template).eval()
+    save_checkpoint(tmp_path / "ck", m)
+    wfile.unlink()  # the checkpoint must not need the original weight file any more
+    m2 = load_checkpoint(tmp_path / "ck", template)
+    assert m2.cfg.encoder.weights == str(wfile)
+    img = torch.rand(1, 3, 64, 64)
+    with torch.no_grad():
+        assert torch.equal(m.encode(img).tokens, m2.encode(img).tokens)

@@ -4,7 +4,7 @@ import pytest
 from animallift.fur.strand_rebuild import rebuild_strands, root_skin_weights
 from animallift.usd.toy import toy_animal, toy_fur_maps
 
-FUR_RES, STRAND_POINTS = 32, 8
+from usd_helpers import FUR_RES, STRAND_POINTS
 
 
 @pytest.fixture(scope="session")
@@ -34,14 +34,6 @@ def tail_wag():
     pose[:, 0, 2] = np.linspace(0.0, 0.3, 5)     # root yaw
     trans = np.stack([np.linspace(0, 0.2, 5), np.zeros(5), np.zeros(5)], axis=1)
     return pose, trans
-
-
-def asset_kwargs(animal, strands=None, root_skin=None, **extra):
-    kw = dict(vertices=animal.vertices, faces=animal.faces, uv=animal.uv, uv_faces=animal.uv_faces,
-              joints=animal.joints, skin_indices=animal.skin_indices, skin_weights=animal.skin_weights,
-              texture=animal.texture, strands=strands, root_skin=root_skin)
-    kw.update(extra)
-    return kw
 
 
 @pytest.fixture(scope="session")

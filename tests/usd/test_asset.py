@@ -12,7 +12,7 @@ from animallift.usd.asset import write_asset
 from animallift.usd.frame import points_to_usd
 from animallift.usd.validate import validate_asset, validation_problems
 
-from conftest import STRAND_POINTS, asset_kwargs
+from usd_helpers import STRAND_POINTS, asset_kwargs
 
 
 @pytest.fixture(scope="module")

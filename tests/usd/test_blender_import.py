@@ -6,7 +6,6 @@ Build that venv once with `bash tests/usd/make_blender_venv.sh` (→ .venv-blend
 import json
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +18,7 @@ from animallift.usd.asset import write_asset
 from animallift.fur.strand_rebuild import rebuild_strands, root_skin_weights
 from animallift.usd.toy import toy_fur_maps
 
-from conftest import FUR_RES, STRAND_POINTS, asset_kwargs
+from usd_helpers import FUR_RES, STRAND_POINTS, asset_kwargs
 
 pytestmark = pytest.mark.blender
 ROOT = Path(__file__).resolve().parents[2]
