@@ -91,6 +91,7 @@ _TORSO = range(0, 8)
 _NECK = range(8, 11)
 _SKULL = range(11, 14)
 _MUZZLE = range(14, 17)
+_MUZZLE_RINGS = (13, 14, 15, 16)
 
 # Legs: attach face = (body ring k, angular face index), then rings (dx, dy, z, ax, ay) with dx, dy offsets from
 # the attach face's centroid. Front: shoulder→elbow→carpus→paw (SMAL: nearly vertical); hind: stifle forward,
@@ -190,6 +191,9 @@ def _body_rings(p: CageParams) -> np.ndarray:
         w, hu, hd = body[r, 2:]
         h = np.where(np.cos(ang) > 0, hd, hu)  # lower half uses h_down
         rings[r] = centres[r] + (-np.cos(ang) * h)[:, None] * up[r] + (np.sin(ang) * w)[:, None] * lateral
+    # mouth line: a groove along the muzzle's lower sides (ring vertices 2 and 10) separates the lower jaw
+    for r in _MUZZLE_RINGS:
+        rings[r, [2, 10]] = centres[r] + 0.8 * (rings[r, [2, 10]] - centres[r])
     return rings
 
 
