@@ -91,7 +91,7 @@ def run(args) -> int:
         res = _run_dataset(args, template, unavailable)
         title = f"AnimalLift evaluation: {args.data} ({args.split} split)"
     res.unavailable = unavailable
-    _mark_unavailable([r for r in res.summary if r["condition"] in ("clean", "mean")], unavailable)
+    _mark_unavailable([r for r in res.summary if r["condition"] in ("clean", "photo", "mean")], unavailable)
     if args.out is not None:
         paths = report.write_report(res, args.out, title)
         if not args.json:
@@ -124,7 +124,7 @@ def _run_dataset(args, template, unavailable: dict[str, str]):
     predictors += [MeanTemplatePredictor(means), SpeciesMeanPredictor(means)]
     vm = _view_metrics(args, template, unavailable, required=False)
     opts = EvalOptions(limit=args.limit, chamfer=ChamferConfig(n_points=args.points, seed=args.seed),
-                       render=vm is not None, robustness=not args.no_robustness, seed=args.seed)
+                       robustness=not args.no_robustness, seed=args.seed)
     return evaluate_dataset(ds, args.split, predictors, template, opts, vm, progress=not args.quiet)
 
 

@@ -62,6 +62,8 @@ def _columns(rows: list[dict]) -> list[str]:
 
 
 def markdown_table(rows: list[dict], lead: tuple[str, ...] = ("method", "condition", "n")) -> str:
+    if any("sample" in r for r in rows):
+        lead = lead + ("sample",)
     cols = _columns(rows)
     arrow = {c: (" ↓" if c in LOWER_IS_BETTER else " ↑") for c in cols}
     head = "| " + " | ".join(list(lead) + [c + arrow[c] for c in cols]) + " |"
@@ -71,15 +73,17 @@ def markdown_table(rows: list[dict], lead: tuple[str, ...] = ("method", "conditi
 
 
 def markdown_report(res: EvalResult, title: str) -> str:
-    clean = [r for r in res.summary if r["condition"] in ("clean", "mean")]
-    robust = [r for r in res.summary if r["condition"] not in ("clean", "mean") and not
-              r["condition"].startswith("view_")]
+    main_rows = ("clean", "photo", "mean")
+    clean = [r for r in res.summary if r["condition"] in main_rows]
+    robust = [r for r in res.summary if r["condition"] not in main_rows and not r["condition"].startswith("view_")]
     views = sorted((r for r in res.summary if r["condition"].startswith("view_")), key=lambda r: int(r["condition"][5:]))
     parts = [f"# {title}", "", markdown_table(clean)]
     if robust:
         parts += ["", "## Robustness (model, corrupted inputs)", "", markdown_table(robust)]
     if views:
         parts += ["", "## Viewpoint buckets (model, clean inputs)", "", markdown_table(views)]
+    if res.sheet_header:
+        parts += ["", f"sheet.png columns: {' | '.join(res.sheet_header)}"]
     if res.unavailable:
         parts += ["", "## Unavailable metrics", ""] + [f"- `{k}`: {v}" for k, v in sorted(res.unavailable.items())]
     parts += ["", "CD-L1: ½(mean NN distance both ways) after unit-bbox normalisation + similarity ICP (unit-box "

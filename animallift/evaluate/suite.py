@@ -28,11 +28,10 @@ SHEET_VIEW = 1  # turntable view shown in the comparison sheet (azimuth 60°: si
 
 @dataclass
 class EvalOptions:
-    """What to compute. ``render`` turns on the six-view metrics (semantic, NIQE, optional weights)."""
+    """What to compute (the six-view metrics run when evaluate_dataset gets a ViewMetrics)."""
 
     limit: int | None = None
     chamfer: ChamferConfig = field(default_factory=ChamferConfig)
-    render: bool = True
     robustness: bool = True
     sheet_samples: int = 6
     seed: int = 0
@@ -200,7 +199,8 @@ def evaluate_photos(paths: Sequence[Path], predictor, view_metrics: ViewMetrics,
         if len(res.sheet) < 12:
             res.sheet.append([img] + [views[i] for i in (0, 1, 3)])
     res.sheet_header = ["photo", "view 0°", "view 60°", "view 180°"]
-    res.summary = summarise(res.samples, lambda r: (r["method"], "mean"))
+    mean = summarise(res.samples, lambda r: (r["method"], "mean"))
     if view_metrics.optional is not None:
-        res.summary[0].update(view_metrics.optional.set_level(predictor.name))
+        mean[0].update(view_metrics.optional.set_level(predictor.name))
+    res.summary = [{"n": 1, **r} for r in res.samples] + mean
     return res

@@ -46,12 +46,13 @@ def check_request(species: str, breed: str, res: int) -> None:
 
 
 def coat_texture(template, species: str, breed: str, rng: np.random.Generator, res: int = 1024,
-                 vertices=None) -> tuple[np.ndarray, dict]:
+                 vertices=None, detail: bool = True) -> tuple[np.ndarray, dict]:
     """A coat texture for one animal.
 
     Args: template (CanonicalTemplate); species/breed names from animallift.canon.morphology.BREEDS; rng a
     numpy Generator (the only source of randomness); res a power of two; vertices float [N,3] to evaluate the
-    patterns on an instance's rest shape (default: the mean shape, so the texture is shape-independent).
+    patterns on an instance's rest shape (default: the mean shape, so the texture is shape-independent);
+    detail=False leaves out the fine fur streaks / ticking (≈ 2.6 mm period; used by tests and previews).
     Returns (rgb float32 [res,res,3] sRGB in [0,1], row 0 = v 1; info dict: species, breed, pattern,
     palette {name: [r,g,b]}, markings [names], streak, tick, tip_light, pad_texels). Texels farther than
     ``pad_texels`` outside the charts hold the coat's mean colour; ``template.uv_mask(res)`` is the occupancy.
@@ -63,7 +64,8 @@ def coat_texture(template, species: str, breed: str, rng: np.random.Generator, r
     col = k.col
     col *= (1.0 + k.mottle * 2.5 * L.edge_noise(s, nz, 6.0, 3, 40.0))[:, None]
     _paint_pads_and_inner_ears(k, species)
-    _fur_streaks(k, s, nz)
+    if detail:
+        _fur_streaks(k, s, nz)
     _paint_face(k, species)
     col = np.clip(col, 0.0, 1.0)
     pad = max(4, int(res) // 128)

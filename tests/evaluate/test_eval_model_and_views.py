@@ -168,3 +168,21 @@ def test_real_turntable_renders_feed_the_view_metrics(tmp_path, tmpl):
     row = next(r for r in res.summary if r["method"] == "mean_template")
     assert 0.0 <= row["cat_agree_coarse"] <= 1.0 and np.isfinite(row["niqe"]) and -1 <= row["feat_cos"] <= 1
     assert res.sheet[0][1].shape == (224, 224, 3)
+
+
+def test_photos_rows_per_photo_plus_mean(tmp_path, tmpl):
+    from animallift.evaluate.suite import evaluate_photos
+    from animallift.imaging import write_png
+
+    data = write_tiny_dataset(tmp_path / "data", tmpl, n_train=2, n_test=1)
+    means = TrainingMeans.from_dataset(EvalDataset(data), "train", tmpl.vertices)
+    paths = []
+    for i, colour in enumerate(((200, 120, 60), (60, 60, 90))):
+        p = tmp_path / f"photo_{i}.png"
+        write_png(p, np.full((40, 60, 3), colour, np.uint8))
+        paths.append(p)
+    res = evaluate_photos(paths, MeanTemplatePredictor(means), ViewMetrics(_StubRenderer(), _StubScorer()),
+                          progress=False)
+    assert [r["condition"] for r in res.summary] == ["photo", "photo", "mean"]
+    assert [r.get("sample") for r in res.summary[:2]] == ["photo_0.png", "photo_1.png"]
+    assert res.summary[2]["feat_cos"] == pytest.approx(np.mean([r["feat_cos"] for r in res.summary[:2]]))

@@ -1,0 +1,123 @@
+"""Groom presets: fur length, density, curl, clumping and per-region multipliers per coat type and breed.
+
+Lengths are metres on the canonical (mean-size) animal; density is hair strands per m² of surface (what the
+child count per guide is derived from). Region multipliers are per part name: (length ×, density ×).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+_BASE_REGIONS: dict[str, tuple[float, float]] = {
+    "face": (0.5, 1.0), "muzzle": (0.28, 0.9), "nose": (0.0, 0.0), "jaw": (0.55, 0.9), "ear": (0.45, 0.8),
+    "neck": (1.1, 1.0), "throat": (1.05, 0.95), "back": (1.0, 1.0), "flank": (1.0, 1.0), "belly": (0.75, 0.6),
+    "chest": (1.05, 0.95), "rump": (1.0, 1.0), "upper_leg_front": (0.8, 0.9), "lower_leg_front": (0.5, 0.85),
+    "paw_front": (0.32, 0.7), "upper_leg_hind": (0.85, 0.9), "lower_leg_hind": (0.5, 0.85),
+    "paw_hind": (0.32, 0.7), "tail": (1.1, 1.0), "tail_tip": (1.1, 1.0),
+}
+
+
+@dataclass(frozen=True)
+class GroomPreset:
+    """One coat type. Every field is a plain number so presets serialise to JSON."""
+
+    name: str
+    length: tuple[float, float]
+    """Body fur length range (m): a smooth noise field maps between the two (Infinigen's L … ≈2L rule)."""
+    density: float = 3.0e5
+    """Hair strands per m² (child strands per guide = cell area × density × region multiplier)."""
+    lift_deg: float = 18.0
+    """Angle between the strand's first segment and the tangent plane."""
+    droop: float = 0.35
+    """Gravity: how strongly strands bend towards −Z along their length (0 = stiff)."""
+    flatten: float = 1.2
+    """How strongly strands bend back into the comb direction along their length."""
+    curl: float = 0.0
+    """Curl radius as a fraction of the length."""
+    curl_turns: float = 1.5
+    """Helix turns over the strand."""
+    clump: float = 0.2
+    """Tip pull towards the clump centre, 0..1."""
+    clump_size: float = 0.012
+    """Clump spacing (m)."""
+    frizz: float = 0.04
+    """Random tip wander as a fraction of the length."""
+    min_scale: float = 0.7
+    """Per-guide length scale ~ U(min_scale, 1) (stochastic per-cell perturbation)."""
+    angle_noise_deg: float = 12.0
+    """Low-frequency rotation of the comb direction in the tangent plane."""
+    tail: float = 1.0
+    """Extra length multiplier on the tail (bushy tails > 1)."""
+    ruff: float = 1.0
+    """Extra length multiplier on neck, throat and chest (ruffs, manes of collies/huskies)."""
+    mane: float = 0.0
+    """Lion mane: length multiplier on the mane-weight field (0 = none)."""
+    tail_tuft: float = 1.0
+    """Length multiplier on the tail tip only (lion tuft)."""
+    feathering: float = 1.0
+    """Length multiplier on the back of the upper legs (setter/collie feathering)."""
+    regions: dict = field(default_factory=lambda: dict(_BASE_REGIONS))
+
+    def bounds(self) -> tuple[float, float]:
+        """(min, max) strand length this preset can produce, metres (every strand is clipped into it)."""
+        boost = max(self.tail * self.tail_tuft, self.ruff, 1.0 + self.mane, self.feathering) * 1.15
+        return 0.0025, float(self.length[1] * boost * 1.1 + 1e-4)
+
+    def to_dict(self) -> dict:
+        from dataclasses import asdict
+        return asdict(self)
+
+
+PRESETS: dict[str, GroomPreset] = {p.name: p for p in (
+    GroomPreset("short_cat", (0.012, 0.022), 3.5e5, 16.0, 0.25, clump=0.12, tail=1.1),
+    GroomPreset("long_cat", (0.04, 0.07), 3.0e5, 22.0, 0.6, curl=0.02, clump=0.35, clump_size=0.02, tail=1.5,
+                ruff=1.4, feathering=1.3),
+    GroomPreset("short_smooth", (0.005, 0.011), 4.0e5, 7.0, 0.05, flatten=2.0, clump=0.03, frizz=0.02,
+                angle_noise_deg=6.0),
+    GroomPreset("short_dog", (0.014, 0.026), 3.5e5, 14.0, 0.3, clump=0.15, tail=1.2),
+    GroomPreset("long_collie", (0.07, 0.11), 2.5e5, 25.0, 0.8, curl=0.03, clump=0.45, clump_size=0.025, tail=1.5,
+                ruff=1.6, feathering=1.5),
+    GroomPreset("husky_double", (0.035, 0.055), 4.5e5, 30.0, 0.3, clump=0.25, clump_size=0.015, tail=2.0,
+                ruff=1.45),
+    GroomPreset("bushy_fox", (0.028, 0.048), 3.5e5, 24.0, 0.3, clump=0.25, clump_size=0.015, tail=2.6, ruff=1.3),
+    GroomPreset("thick_bear", (0.06, 0.10), 4.0e5, 20.0, 0.55, curl=0.04, curl_turns=1.0, clump=0.5,
+                clump_size=0.025, frizz=0.06, tail=0.8, ruff=1.2),
+    GroomPreset("lion_mane", (0.012, 0.02), 3.0e5, 14.0, 0.3, clump=0.15, mane=11.0, tail_tuft=4.0, ruff=1.0),
+    GroomPreset("short_lion", (0.012, 0.02), 3.0e5, 14.0, 0.3, clump=0.12, tail_tuft=3.0),
+)}
+
+BREED_PRESET: dict[str, dict[str, str | dict[str, float]]] = {
+    "dog": {"labrador": "short_dog", "greyhound": "short_smooth", "bulldog": "short_smooth", "pug": "short_smooth",
+            "beagle": "short_dog", "husky": "husky_double",
+            "dachshund": {"short_smooth": 0.65, "long_collie": 0.35},
+            "german_shepherd": {"husky_double": 0.75, "long_collie": 0.25}},
+    "cat": {"domestic_shorthair": "short_cat", "siamese": "short_cat", "british_shorthair": "short_cat",
+            "maine_coon": "long_cat", "persian": "long_cat"},
+    "fox": {"red_fox": "bushy_fox", "grey_fox": "bushy_fox", "arctic_fox": "bushy_fox", "fennec_fox": "bushy_fox"},
+    "wolf": {"grey_wolf": "husky_double", "arctic_wolf": "husky_double", "timber_wolf": "husky_double",
+             "coyote": "husky_double"},
+    "bear": {b: "thick_bear" for b in ("brown_bear", "grizzly_bear", "polar_bear", "black_bear", "spectacled_bear")},
+    "lion": {"lion_male": "lion_mane", "white_lion": "lion_mane", "asiatic_lion": "lion_mane",
+             "lioness": "short_lion"},
+}
+
+_BREED_TWEAKS: dict[str, dict] = {  # breed-specific departures from the preset
+    "arctic_fox": {"length": (0.04, 0.065)}, "fennec_fox": {"length": (0.02, 0.032), "tail": 2.0},
+    "british_shorthair": {"length": (0.015, 0.024), "lift_deg": 25.0},
+    "persian": {"length": (0.06, 0.09), "ruff": 1.5}, "polar_bear": {"length": (0.07, 0.11)},
+    "asiatic_lion": {"mane": 6.0}, "grey_wolf": {"ruff": 1.6}, "timber_wolf": {"ruff": 1.6},
+    "coyote": {"length": (0.03, 0.045)}, "labrador": {"tail": 1.0},
+}
+
+
+def preset_for(species: str, breed: str, rng: np.random.Generator) -> GroomPreset:
+    """The groom preset of a breed (a seeded choice where a breed has coat varieties), with breed tweaks."""
+    choice = BREED_PRESET.get(species, {}).get(breed, "short_dog")
+    if isinstance(choice, dict):
+        names = list(choice)
+        p = np.asarray([choice[n] for n in names])
+        choice = names[int(rng.choice(len(names), p=p / p.sum()))]
+    preset = PRESETS[choice]
+    tweak = _BREED_TWEAKS.get(breed)
+    return replace(preset, **tweak) if tweak else preset
