@@ -11,8 +11,8 @@ encoder:
   trainable_blocks: 2      # stages 6-7 + conv_head train at 0.1x lr
   lr_scale: 0.1
   intermediate_layers: [3, 5]   # stride-8 (40 ch) and stride-16 (112 ch) stages
-  intermediate_grid: 8     # 2 x 64 = 128 intermediate tokens (context = 1 + 128 + 64 = 193); 16 (paper) costs
-                           # +55% per flow step on 2 cores (67 vs 43 ms, K/V projections of the context)
+  intermediate_grid: 16    # 2 x 256 = 512 intermediate tokens (context = 1 + 512 + 64 = 577); the sampler
+                           # caches the context K/V, so 577 tokens cost ~ as much as 193 per flow step
 color:
   enabled: true
 geometry:

@@ -56,9 +56,22 @@ def guided_velocity(net: Velocity, z: torch.Tensor, t: torch.Tensor, ctx: torch.
     """v = v_uncond + s (v_cond - v_uncond), both passes in one batch of 2B (scale 1 -> plain conditional pass)."""
     if scale == 1.0:
         return net(z, t, ctx)
-    out = net(torch.cat([z, z]), torch.cat([t, t]), torch.cat([ctx, torch.zeros_like(ctx)]))
+    return _combine(net(torch.cat([z, z]), torch.cat([t, t]), torch.cat([ctx, torch.zeros_like(ctx)])), scale)
+
+
+def _combine(out: torch.Tensor, scale: float) -> torch.Tensor:
     v_cond, v_uncond = out.chunk(2)
     return v_uncond + scale * (v_cond - v_uncond)
+
+
+def _sampler_velocity(net: Velocity, ctx: torch.Tensor, scale: float):
+    """(z, t) -> guided velocity for a fixed context; the batched context [C; 0] is built once and, for nets
+    that support it (FlowUNet), its cross-attention K/V projections are cached for the whole sampling run."""
+    kw = {"cache": {}} if getattr(net, "supports_kv_cache", False) else {}
+    if scale == 1.0:
+        return lambda z, t: net(z, t, ctx, **kw)
+    ctx2 = torch.cat([ctx, torch.zeros_like(ctx)])
+    return lambda z, t: _combine(net(torch.cat([z, z]), torch.cat([t, t]), ctx2, **kw), scale)
 
 
 @torch.no_grad()
@@ -79,4 +92,4 @@ def sample(net: Velocity, ctx: torch.Tensor, shape: tuple[int, ...], steps: int 
     one machine), then `steps` Euler steps of the guided velocity."""
     g = torch.Generator(device="cpu").manual_seed(int(seed))
     noise = torch.randn((ctx.shape[0], *shape), generator=g).to(device=ctx.device, dtype=ctx.dtype)
-    return euler_sample(lambda z, t: guided_velocity(net, z, t, ctx, cfg_scale), noise, steps)
+    return euler_sample(_sampler_velocity(net, ctx, cfg_scale), noise, steps)

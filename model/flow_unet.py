@@ -66,22 +66,26 @@ class FlowUNet(nn.Module):
         nn.init.zeros_(self.conv_out.weight)
         nn.init.zeros_(self.conv_out.bias)
 
-    @staticmethod
-    def _block(mods: nn.ModuleList, x, temb, ctx):
-        x = mods[0](x, temb)
-        return mods[1](x, ctx) if len(mods) > 1 else x
+    supports_kv_cache = True
 
-    def forward(self, z: torch.Tensor, t: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
+    @staticmethod
+    def _block(mods: nn.ModuleList, x, temb, ctx, cache):
+        x = mods[0](x, temb)
+        return mods[1](x, ctx, cache) if len(mods) > 1 else x
+
+    def forward(self, z: torch.Tensor, t: torch.Tensor, ctx: torch.Tensor, cache: dict | None = None) -> torch.Tensor:
+        """`cache`: optional dict owned by one sampling call; holds the context K/V projections across steps
+        (pass the same ctx tensor every step, and never across different contexts or weights)."""
         temb = self.time_mlp(sinusoidal_embedding(t.reshape(-1).expand(z.shape[0]), self.time_dim))
         x = self.conv_in(z)
         hs = [x]
         for m in self.down:
-            x = self._block(m, x, temb, ctx) if isinstance(m, nn.ModuleList) else m(x)
+            x = self._block(m, x, temb, ctx, cache) if isinstance(m, nn.ModuleList) else m(x)
             hs.append(x)
-        x = self.mid2(self.mid_attn(self.mid1(x, temb), ctx), temb)
+        x = self.mid2(self.mid_attn(self.mid1(x, temb), ctx, cache), temb)
         for m in self.up:
             if isinstance(m, nn.ModuleList):
-                x = self._block(m, torch.cat([x, hs.pop()], dim=1), temb, ctx)
+                x = self._block(m, torch.cat([x, hs.pop()], dim=1), temb, ctx, cache)
             else:
                 x = m(x)
         return self.conv_out(F.silu(self.norm_out(x)))

@@ -60,6 +60,31 @@ def sinusoidal_embedding(t: torch.Tensor, dim: int, max_period: float = 10000.0)
     return F.pad(emb, (0, dim % 2))
 
 
+class CrossAttention(nn.Module):
+    """Multi-head attention from x [B,N,C] to ctx [B,Lc,Dc]. The K/V projections of ctx can be kept in a
+    caller-owned dict `cache` (one per sampling call): the context is the same at every sampler step, so its
+    projections are computed once instead of `steps` times."""
+
+    def __init__(self, dim: int, ctx_dim: int, heads: int):
+        super().__init__()
+        self.heads = heads
+        self.q = nn.Linear(dim, dim)
+        self.kv = nn.Linear(ctx_dim, 2 * dim)
+        self.out = nn.Linear(dim, dim)
+
+    def forward(self, x: torch.Tensor, ctx: torch.Tensor, cache: dict | None = None) -> torch.Tensor:
+        b, n, c = x.shape
+        h = self.heads
+        kv = cache.get(id(self)) if cache is not None else None
+        if kv is None:
+            kv = self.kv(ctx).view(b, -1, 2, h, c // h).permute(2, 0, 3, 1, 4)  # [2,B,h,Lc,c/h]
+            if cache is not None:
+                cache[id(self)] = kv
+        q = self.q(x).view(b, n, h, c // h).transpose(1, 2)
+        o = F.scaled_dot_product_attention(q, kv[0], kv[1])
+        return self.out(o.transpose(1, 2).reshape(b, n, c))
+
+
 class SpatialTransformer(nn.Module):
     """SD-style attention on a feature map [B,C,H,W]: self-attention, cross-attention to ctx [B,Lc,Dc], FFN."""
 
@@ -71,19 +96,19 @@ class SpatialTransformer(nn.Module):
         self.self_attn = nn.MultiheadAttention(channels, heads, batch_first=True) if self_attention else None
         self.n1 = nn.LayerNorm(channels) if self_attention else None
         self.n2 = nn.LayerNorm(channels)
-        self.cross = nn.MultiheadAttention(channels, heads, kdim=ctx_dim, vdim=ctx_dim, batch_first=True)
+        self.cross = CrossAttention(channels, ctx_dim, heads)
         self.n3 = nn.LayerNorm(channels)
         self.ffn = nn.Sequential(nn.Linear(channels, 4 * channels), nn.GELU(), nn.Linear(4 * channels, channels))
         self.proj_out = nn.Conv2d(channels, channels, 1)
         nn.init.zeros_(self.proj_out.weight)  # starts as identity: the UNet works before attention has learnt
         nn.init.zeros_(self.proj_out.bias)
 
-    def forward(self, x: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
+    def forward(self, x: torch.Tensor, ctx: torch.Tensor, cache: dict | None = None) -> torch.Tensor:
         b, c, h, w = x.shape
         t = self.proj_in(self.norm(x)).flatten(2).transpose(1, 2)  # [B,HW,C]
         if self.self_attn is not None:
             n = self.n1(t)
             t = t + self.self_attn(n, n, n, need_weights=False)[0]
-        t = t + self.cross(self.n2(t), ctx, ctx, need_weights=False)[0]
+        t = t + self.cross(self.n2(t), ctx, cache)
         t = t + self.ffn(self.n3(t))
         return x + self.proj_out(t.transpose(1, 2).reshape(b, c, h, w))

@@ -178,14 +178,18 @@ def build_sample(index: int, seed: int, cfg: DatagenConfig, splits: Mapping[str,
     rest_v = np.asarray(shape.vertices, dtype=np.float32)
     rest_j = np.asarray(shape.joints, dtype=np.float32)
     texture, tex_info = parts.coat_texture(t, species, breed, rng["texture"], cfg.texture_res)
-    g = parts.groom(t, rest_v, species, breed, rng["groom"], cfg.fur_res, cfg.strand_points)
+    # the groom colours its strands from this sample's coat, so fur and skin agree in the render
+    g = parts.groom(t, rest_v, species, breed, rng["groom"], cfg.fur_res, cfg.strand_points, texture=texture,
+                    tip_light=tex_info.get("tip_light"))
 
     pose = sample_pose(rng["pose"], species)
     posed = pose_mesh(rest_v, t.dense_weights(), rest_j, pose.pose, pose.bob, pose.contacts, pose.swing)
 
     mask = np.asarray(g.mask, dtype=bool)
     offsets = np.where(mask[..., None, None], np.asarray(g.offsets, dtype=np.float32), 0.0)
-    pts, rf, rb = strands_from_offsets(offsets, mask, g.root_face, g.root_bary, rest_v, t.faces)
+    root_face = getattr(g, "root_face_map", g.root_face)  # [Hf,Wf] maps; root_face itself is per valid cell
+    root_bary = getattr(g, "root_bary_map", g.root_bary)
+    pts, rf, rb = strands_from_offsets(offsets, mask, root_face, root_bary, rest_v, t.faces)
     colors = _strand_colors(g, mask, len(pts))
     if len(pts) > cfg.max_render_strands:  # seeded subset, kept in UV order for stable bytes
         keep = np.sort(rng["groom"].choice(len(pts), cfg.max_render_strands, replace=False))

@@ -50,6 +50,20 @@ class Groom:
     maps: dict = field(default_factory=dict)
     params: dict = field(default_factory=dict)
 
+    @property
+    def root_face_map(self) -> np.ndarray:
+        """int64 [Hf,Wf]: root face per cell (−1 outside the mask), for code that indexes roots by cell."""
+        out = np.full(self.mask.shape, -1, dtype=np.int64)
+        out[self.root_cell] = self.root_face
+        return out
+
+    @property
+    def root_bary_map(self) -> np.ndarray:
+        """float32 [Hf,Wf,3]: root barycentrics per cell (0 outside the mask)."""
+        out = np.zeros(self.mask.shape + (3,), dtype=np.float32)
+        out[self.root_cell] = self.root_bary
+        return out
+
     def point_colors(self) -> np.ndarray:
         """Per-point colours float32 [M,S,3]: root colour → tip colour along each strand."""
         s = self.offsets.shape[2] + 1

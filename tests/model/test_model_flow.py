@@ -85,3 +85,15 @@ def test_flow_loss_is_zero_for_the_oracle_and_weighted():
     pred, tgt = torch.zeros(1, 1, 2, 1), torch.tensor([[[[1.0], [0.0]]]])
     w = torch.tensor([[[[3.0], [1.0]]]])
     assert abs(float(fm.weighted_mse(pred, tgt, w)) - 0.75) < 1e-6
+
+
+def test_sampler_kv_cache_matches_uncached_sampling():
+    net = _net()
+    ctx = torch.randn(2, 5, 16)
+    with torch.no_grad():
+        cached = fm.sample(net, ctx, (4, 8, 8), steps=3, cfg_scale=3.0, seed=1)
+        g = torch.Generator().manual_seed(1)
+        noise = torch.randn((2, 4, 8, 8), generator=g)
+        plain = fm.euler_sample(lambda z, t: fm.guided_velocity(net, z, t, ctx, 3.0), noise, 3)
+    assert torch.allclose(cached, plain, atol=1e-5)
+    assert not torch.allclose(cached, noise, atol=1e-3)

@@ -42,6 +42,8 @@ def test_invariants(t, species, breed):
     assert g.root_face.shape == (m,) and g.root_bary.shape == (m, 3) and g.colors.shape == (m, 3)
     rows, cols = g.root_cell
     np.testing.assert_array_equal(np.argwhere(g.mask), np.stack([rows, cols], 1))
+    np.testing.assert_array_equal(g.root_face_map[g.mask], g.root_face)
+    assert (g.root_face_map[~g.mask] == -1).all() and g.root_bary_map[g.mask].shape == (m, 3)
     # roots lie on the surface: valid barycentrics whose uv is the cell centre
     assert (g.root_bary >= -1e-5).all() and np.allclose(g.root_bary.sum(1), 1, atol=1e-5)
     uv = np.einsum("mk,mkc->mc", g.root_bary, t.uv[t.uv_faces[g.root_face]])
