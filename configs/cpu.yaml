@@ -18,12 +18,14 @@ color:
 geometry:
   blocks: 2
   heads: 6
-  hidden: 1024
+  hidden: 256              # the last layer maps 256 -> 3N (N = 6,178): a 256-d learned shape basis keeps the
+                           # shipped weights small (the template's own shape space has 18 keys)
   dropout: 0.1
 fur:
   enabled: true
   grid: 128
   strand_points: 16
+  density_scale: 16.0      # procedural grooms: ~16 child strands per guide on average
   channels: [192, 128, 96, 64]   # 8x8 tokens -> 4 x2 stages -> 128^2
   flow_matching: false
 autoencoder:
@@ -40,5 +42,16 @@ flow:
   cfg_dropout: 0.10
   cfg_scale: 3.0
   steps: 50
+loss:
+  fur_density_weight: 0.1  # density L1 is in child strands (~16 per guide): keep it on the offsets' scale
 train:
+  # the schedule the shipped CPU weights were trained with (MODEL.md); `pipeline train --steps N` rescales
+  # ae_steps/joint_steps and warm-up proportionally
   batch_size: 8
+  lr: 3.0e-4
+  warmup_steps: 100
+  ae_steps: 400
+  joint_steps: 1600
+  log_every: 20
+  ckpt_every: 200
+  val_every: 200

@@ -62,7 +62,8 @@ class AnimalLiftModel(nn.Module):
         self.fur_flow = None
         self.fur_channels = 3 * (f.strand_points - 1) + 1
         if f.enabled and not f.flow_matching:
-            self.fur = FurHead(d, f.grid, f.strand_points, f.channels, f.blocks, f.heads, f.init_offset_scale_m)
+            self.fur = FurHead(d, f.grid, f.strand_points, f.channels, f.blocks, f.heads, f.init_offset_scale_m,
+                               f.density_scale)
         elif f.enabled:
             self.fur_flow = FlowUNet(self.fur_channels, d, f.flow_channels, cfg.flow.res_blocks, cfg.flow.heads,
                                      cfg.flow.time_dim, cfg.flow.groups, cfg.flow.self_attention)

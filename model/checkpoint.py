@@ -59,11 +59,12 @@ def _tmp_path(directory: Path, name: str) -> Path:
 
 
 def save_checkpoint(directory: str | Path, model: AnimalLiftModel, cfg=None, template_digest: str | None = None,
-                    extra: dict | None = None) -> Path:
+                    extra: dict | None = None, half: bool = False) -> Path:
     """Write model.safetensors + config.json into `directory` (created if needed); returns the directory.
 
     cfg defaults to model.cfg, template_digest to model.template_digest; `extra` (JSON-able, e.g. the training
-    step) is stored verbatim under "extra"."""
+    step) is stored verbatim under "extra". ``half`` stores floating tensors as float16 (shipped weights: half
+    the size; loading casts back to the model's float32)."""
     from safetensors.torch import save_file
 
     directory = Path(directory)
@@ -76,11 +77,13 @@ def save_checkpoint(directory: str | Path, model: AnimalLiftModel, cfg=None, tem
     info = _package_weights_info(model)
     omit = tuple(info["omitted_prefixes"]) if info else ()
     state = {k: v.detach().cpu().contiguous() for k, v in model.state_dict().items() if not k.startswith(omit)}
+    if half:
+        state = {k: (v.half() if v.is_floating_point() else v) for k, v in state.items()}
     tmp_w = _tmp_path(directory, WEIGHTS)
     save_file(state, str(tmp_w), metadata={"format": FORMAT})
     meta = {"format": FORMAT, "schema_version": SCHEMA_VERSION, "config": config_to_dict(cfg),
             "template_digest": digest, "weights_sha256": _sha256(tmp_w), "encoder_weights": info,
-            "extra": extra or {}}
+            "storage_dtype": "float16" if half else "float32", "extra": extra or {}}
     tmp_c = _tmp_path(directory, CONFIG)
     tmp_c.write_text(json.dumps(meta, indent=1, sort_keys=True))
     os.replace(tmp_w, directory / WEIGHTS)

@@ -86,6 +86,8 @@ class FurConfig:
     """Decoder widths, one upsampling (x2) stage each (paper: 256,192,128,96,64)."""
     init_offset_scale_m: float = 0.01
     """Initial value of the learned output scale (metres per unit of network output)."""
+    density_scale: float = 1.0
+    """Child strands per unit of (softplus) network output; set near the data's typical child count."""
     flow_matching: bool = False
     """Ablation "w/ flow matching on fur": the fur map is sampled by a conditional flow instead of regressed."""
     flow_channels: list[int] = field(default_factory=lambda: [32, 64, 128])

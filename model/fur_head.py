@@ -62,9 +62,11 @@ class FurHead(nn.Module):
     """tokens [B,L,D] -> (offsets [B,Hf,Wf,S-1,3] metres, density [B,Hf,Wf])."""
 
     def __init__(self, dim: int, grid: int, strand_points: int, channels: list[int], blocks: int = 2,
-                 heads: int = 6, init_offset_scale_m: float = 0.01):
+                 heads: int = 6, init_offset_scale_m: float = 0.01, density_scale: float = 1.0):
         super().__init__()
         self.grid = grid
+        # child counts are O(10): a fixed output scale lets a unit-scale network reach them in few steps
+        self.density_scale = float(density_scale)
         self.strand_points = strand_points
         self.blocks = nn.ModuleList(TokenBlock(dim, heads) for _ in range(blocks))
         self.norm = nn.LayerNorm(dim)
@@ -80,7 +82,8 @@ class FurHead(nn.Module):
 
     def split(self, raw: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """raw [B,3(S-1)+1,Hf,Wf] -> (offsets [B,Hf,Wf,S-1,3] metres, density [B,Hf,Wf] >= 0)."""
-        return split_fur_map(raw, self.strand_points, self.log_scale.exp(), density_softplus=True)
+        off, dens = split_fur_map(raw, self.strand_points, self.log_scale.exp(), density_softplus=True)
+        return off, dens * self.density_scale
 
     def forward(self, tokens: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         return self.split(self.raw(tokens))

@@ -1,8 +1,8 @@
 """encode: photo -> encoder features (tokens, intermediate tokens, color token) + the preprocessed input.
 
 Reads the image through :func:`animallift.imaging.load_image` (any supported format, alpha composited, EXIF
-orientation undone); crops to ``bbox`` when given, else to the alpha mask's bounding box, else the whole
-frame; pads to a square with the background grey and resizes to the model's input size.
+orientation undone); crops to ``bbox`` when given, else to the alpha mask's bounding box, else to the animal
+found by the EfficientNet-Lite0 classifier's class-activation map (``find_animal``), else the whole frame; pads to a square with the background grey and resizes to the model's input size.
 """
 from __future__ import annotations
 
@@ -20,6 +20,8 @@ class EncodeParams(ModelParams):
     bbox: tuple[float, float, float, float] | None = param(None, "crop box x0, y0, x1, y1 in pixels of the "
                                                                  "upright photo; null: alpha bbox or full frame")
     margin: float = param(0.08, "extra border around the crop box, as a fraction of its longer side")
+    find_animal: bool = param(True, "without bbox or alpha: crop to the ImageNet classifier's class-activation "
+                                    "map of the animal (false: use the full frame)")
 
 
 def _crop_box(loaded, p: EncodeParams) -> tuple[int, int, int, int]:
@@ -29,6 +31,9 @@ def _crop_box(loaded, p: EncodeParams) -> tuple[int, int, int, int]:
     elif loaded.mask is not None and (loaded.mask > 0.5).any():
         ys, xs = np.nonzero(loaded.mask > 0.5)
         x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
+    elif p.find_animal:
+        from animallift.preprocess import saliency_box
+        x0, y0, x1, y1 = saliency_box(loaded.rgb)
     else:
         x0, y0, x1, y1 = 0, 0, w, h
     side = max(x1 - x0, y1 - y0) * (1 + 2 * p.margin)
@@ -71,5 +76,5 @@ def encode(p: EncodeParams, *, image: ImageInput) -> dict[str, np.ndarray]:
 
 
 DECLARATION = declare(stage="encode", implementation="model_encode", version="1", inputs=("image",),
-                      params=EncodeParams, codec="npz", code=("animallift.stages.encode", "animallift.imaging", *CODE),
+                      params=EncodeParams, codec="npz", code=("animallift.stages.encode", "animallift.imaging", "animallift.preprocess", *CODE),
                       fn=encode, files=package_weight_files)

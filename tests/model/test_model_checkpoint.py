@@ -85,3 +85,16 @@ def test_dinov2_checkpoint_is_self_contained(tiny_cfg, template, tmp_path):
     img = torch.rand(1, 3, 64, 64)
     with torch.no_grad():
         assert torch.equal(m.encode(img).tokens, m2.encode(img).tokens)
+
+
+def test_half_precision_checkpoint_is_close(tiny_cfg, template, tmp_path):
+    m = _trained_a_bit(tiny_cfg, template)
+    save_checkpoint(tmp_path / "full", m, tiny_cfg, template.digest)
+    save_checkpoint(tmp_path / "half", m, tiny_cfg, template.digest, half=True)
+    full, half = tmp_path / "full" / "model.safetensors", tmp_path / "half" / "model.safetensors"
+    assert half.stat().st_size < 0.6 * full.stat().st_size
+    m2 = load_checkpoint(tmp_path / "half", template)
+    assert json.loads((tmp_path / "half" / "config.json").read_text())["storage_dtype"] == "float16"
+    img = torch.rand(1, 3, 64, 64, generator=torch.Generator().manual_seed(3))
+    a, b = m.predict(img, steps=2, seed=1), m2.predict(img, steps=2, seed=1)
+    assert torch.allclose(a["vertices"], b["vertices"], atol=2e-3)
