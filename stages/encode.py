@@ -32,8 +32,9 @@ def _crop_box(loaded, p: EncodeParams) -> tuple[int, int, int, int]:
         ys, xs = np.nonzero(loaded.mask > 0.5)
         x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
     elif p.find_animal:
-        from animallift.preprocess import saliency_box
-        x0, y0, x1, y1 = saliency_box(loaded.rgb)
+        from animallift.preprocess import PreprocessConfig, saliency_box
+        # CAMs peak on the head: a low threshold keeps the body in the crop (training renders show whole animals)
+        x0, y0, x1, y1 = saliency_box(loaded.rgb, PreprocessConfig(cam_threshold=0.1))
     else:
         x0, y0, x1, y1 = 0, 0, w, h
     side = max(x1 - x0, y1 - y0) * (1 + 2 * p.margin)
