@@ -8,7 +8,7 @@ import torch
 from animallift.errors import TopologyMismatchError
 from animallift.model import CheckpointError, build_model, load_checkpoint, save_checkpoint
 
-from conftest import icosphere_template, make_batch
+from model_fixtures import icosphere_template, make_batch
 
 
 def _trained_a_bit(cfg, template):

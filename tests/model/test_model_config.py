@@ -5,7 +5,7 @@ import pytest
 from animallift.model import ConfigError, build_model, config_from_dict, config_to_dict, load_config
 from animallift.model.dinov2 import WeightsError
 
-from conftest import CONFIGS
+from model_fixtures import CONFIGS
 
 
 @pytest.mark.parametrize("name", ["paper", "cpu", "tiny"])

@@ -8,7 +8,7 @@ from animallift.errors import AnimalLiftError
 from animallift.model import build_model
 from animallift.model.losses import MeshTopology, ae_loss, fur_loss, mesh_loss, unique_edges, uv_weight
 
-from conftest import make_batch
+from model_fixtures import make_batch
 
 
 def test_edges_and_laplacian_on_a_square():

@@ -6,7 +6,7 @@ from animallift.model import build_model
 from animallift.model.color import ColorEncoder, color_statistics
 from animallift.model.encoders import EncoderOutput
 
-from conftest import make_batch
+from model_fixtures import make_batch
 
 
 def test_every_output_shape_at_tiny(tiny_cfg, template):
