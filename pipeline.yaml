@@ -12,7 +12,7 @@ stages:
     implementation: model_encode
     inputs: [image]
     params: &model
-      checkpoint: ""
+      checkpoint: animallift/weights/cpu   # the shipped CPU model (MODEL.md); "" = random init from config
       config: configs/cpu.yaml
       init_seed: 0
 

@@ -49,9 +49,10 @@ train:
   # ae_steps/joint_steps and warm-up proportionally
   batch_size: 8
   lr: 3.0e-4
-  warmup_steps: 100
-  ae_steps: 400
-  joint_steps: 1600
-  log_every: 20
-  ckpt_every: 200
+  warmup_steps: 40
+  ae_steps: 150
+  ae_crop: 128             # stage 1 on 128^2 crops of the 512^2 textures: 16x cheaper per step on a CPU
+  joint_steps: 600
+  log_every: 10
+  ckpt_every: 100
   val_every: 200

@@ -43,6 +43,10 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
+INFERENCE_OMITS = ("ae.encoder.",)
+"""State prefixes that inference never reads (the AE encoder only makes training latents)."""
+
+
 def _package_weights_info(model: AnimalLiftModel) -> dict | None:
     enc = model.encoder
     if not getattr(enc, "package_weights", False):
@@ -59,12 +63,13 @@ def _tmp_path(directory: Path, name: str) -> Path:
 
 
 def save_checkpoint(directory: str | Path, model: AnimalLiftModel, cfg=None, template_digest: str | None = None,
-                    extra: dict | None = None, half: bool = False) -> Path:
+                    extra: dict | None = None, half: bool = False, inference_only: bool = False) -> Path:
     """Write model.safetensors + config.json into `directory` (created if needed); returns the directory.
 
     cfg defaults to model.cfg, template_digest to model.template_digest; `extra` (JSON-able, e.g. the training
     step) is stored verbatim under "extra". ``half`` stores floating tensors as float16 (shipped weights: half
-    the size; loading casts back to the model's float32)."""
+    the size; loading casts back to the model's float32). ``inference_only`` leaves out what only training
+    uses (the texture AE's encoder), for shipped weights; such a checkpoint predicts but cannot resume stage 1."""
     from safetensors.torch import save_file
 
     directory = Path(directory)
@@ -76,6 +81,8 @@ def save_checkpoint(directory: str | Path, model: AnimalLiftModel, cfg=None, tem
                                     f"{model.template_digest[:12]}; pass the template the model was built with")
     info = _package_weights_info(model)
     omit = tuple(info["omitted_prefixes"]) if info else ()
+    training_only = INFERENCE_OMITS if inference_only else ()
+    omit = omit + training_only
     state = {k: v.detach().cpu().contiguous() for k, v in model.state_dict().items() if not k.startswith(omit)}
     if half:
         state = {k: (v.half() if v.is_floating_point() else v) for k, v in state.items()}
@@ -83,7 +90,8 @@ def save_checkpoint(directory: str | Path, model: AnimalLiftModel, cfg=None, tem
     save_file(state, str(tmp_w), metadata={"format": FORMAT})
     meta = {"format": FORMAT, "schema_version": SCHEMA_VERSION, "config": config_to_dict(cfg),
             "template_digest": digest, "weights_sha256": _sha256(tmp_w), "encoder_weights": info,
-            "storage_dtype": "float16" if half else "float32", "extra": extra or {}}
+            "storage_dtype": "float16" if half else "float32", "omitted_for_inference": list(training_only),
+            "extra": extra or {}}
     tmp_c = _tmp_path(directory, CONFIG)
     tmp_c.write_text(json.dumps(meta, indent=1, sort_keys=True))
     os.replace(tmp_w, directory / WEIGHTS)
@@ -143,6 +151,7 @@ def load_checkpoint(directory: str | Path, template, map_location: str | torch.d
         omitted = tuple(info["omitted_prefixes"])
     state = load_file(str(wpath), device="cpu")
     result = model.load_state_dict(state, strict=False)
+    omitted = omitted + tuple(meta.get("omitted_for_inference", ()))
     missing = [k for k in result.missing_keys if not k.startswith(omitted)]
     if missing or result.unexpected_keys:
         raise CheckpointError(f"checkpoint {directory} does not fit its own config: {len(missing)} missing, "

@@ -172,6 +172,9 @@ class TrainConfig:
     batch_size: int = 16
     grad_accum: int = 1
     grad_clip: float = 1.0
+    ae_crop: int = 0
+    """Stage 1 trains the (fully convolutional) AE on random square crops of this side (0: whole texture);
+    the crop is cheap on a CPU and sees every texel equally often."""
     log_every: int = 50
     ckpt_every: int = 5000
     val_every: int = 5000

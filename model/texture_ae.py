@@ -81,6 +81,11 @@ class TextureAutoencoder(nn.Module):
         return self.decoder(z).clamp(0.0, 1.0)
 
     def forward(self, texture: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """texture -> (reconstruction raw [B,3,Ht,Wt], z)."""
-        z = self.encode(texture)
+        """texture -> (reconstruction raw [B,3,Ht,Wt], z). A smaller input whose sides are multiples of the
+        compression factor is a training crop: the nets are fully convolutional, so it is coded as it is."""
+        h, w = texture.shape[-2:]
+        if h < self.resolution and w < self.resolution and h % self.factor == 0 and w % self.factor == 0:
+            z = self.encoder(texture.float())
+        else:
+            z = self.encode(texture)
         return self.decode_raw(z), z

@@ -113,6 +113,21 @@ def _resolve(opts: TrainOptions, template):
 
 
 @torch.no_grad()
+def ae_crop(batch: dict, side: int, seed: int, index: int) -> dict:
+    """The batch's texture and UV mask cut to one random side×side window (multiple of 16 px), chosen from
+    (seed, index) alone so a resumed run crops exactly as the uninterrupted one."""
+    h, w = batch["texture"].shape[-2:]
+    if side >= min(h, w):
+        return batch
+    rs = np.random.default_rng([seed, index, 0xAE])
+    y = int(rs.integers(0, (h - side) // 16 + 1)) * 16
+    x = int(rs.integers(0, (w - side) // 16 + 1)) * 16
+    out = dict(batch)
+    out["texture"] = batch["texture"][..., y:y + side, x:x + side]
+    out["uv_mask"] = batch["uv_mask"][..., y:y + side, x:x + side]
+    return out
+
+
 def validate(model, val_ds, stage: str, step: int, uv_mask, batch_size: int, opts: TrainOptions, run: Path,
              device, seed: int) -> dict:
     """Mean val losses over ``opts.val_batches`` batches and the sheet PNG; global RNGs are left untouched."""
@@ -203,6 +218,8 @@ def train(opts: TrainOptions, template=None) -> dict:
         for a in range(accum):
             mb = _to_device(next(batches), device)
             mb["uv_mask"] = uv_mask
+            if stage == "ae" and int(getattr(tc, "ae_crop", 0) or 0) > 0:
+                mb = ae_crop(mb, int(tc.ae_crop), int(tc.seed), step * accum + a)
             sync = net.no_sync() if info.enabled and a < accum - 1 else contextlib.nullcontext()
             with sync:
                 losses = net(mb, stage, generator)

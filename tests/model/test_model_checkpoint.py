@@ -98,3 +98,16 @@ def test_half_precision_checkpoint_is_close(tiny_cfg, template, tmp_path):
     img = torch.rand(1, 3, 64, 64, generator=torch.Generator().manual_seed(3))
     a, b = m.predict(img, steps=2, seed=1), m2.predict(img, steps=2, seed=1)
     assert torch.allclose(a["vertices"], b["vertices"], atol=2e-3)
+
+
+def test_inference_only_checkpoint_predicts_the_same(tiny_cfg, template, tmp_path):
+    m = _trained_a_bit(tiny_cfg, template)
+    save_checkpoint(tmp_path / "inf", m, tiny_cfg, template.digest, inference_only=True)
+    from safetensors import safe_open
+    with safe_open(str(tmp_path / "inf" / "model.safetensors"), "pt") as f:
+        assert not any(k.startswith("ae.encoder.") for k in f.keys())
+    m2 = load_checkpoint(tmp_path / "inf", template)
+    img = torch.rand(1, 3, 64, 64, generator=torch.Generator().manual_seed(4))
+    a, b = m.predict(img, steps=2, seed=1), m2.predict(img, steps=2, seed=1)
+    for k in a:
+        assert torch.equal(a[k], b[k]), k

@@ -49,7 +49,8 @@ def real_run(tmp_path_factory):
     img[10:70, 15:85, 3] = 1.0  # alpha = the animal: encode crops to it
     write_png(tmp / "cat.png", img)
     tiny = str(ROOT / "configs" / "tiny.yaml")
-    overrides = [f"{s}.config={tiny}" for s in ("encode", "geometry", "fur", "texture_flow", "ae_decode")]
+    model_stages = ("encode", "geometry", "fur", "texture_flow", "ae_decode")
+    overrides = [f"{s}.config={tiny}" for s in model_stages] + [f"{s}.checkpoint=" for s in model_stages]
     overrides += ["texture_flow.steps=2", "usd_export.preview_res=32"]
     store = Store(tmp / "artifacts")
 

@@ -59,7 +59,7 @@ def _texture(template, species, breed, rng, res):
     return rng.random((res, res, 3)).astype(np.float32), {"palette": breed, "mean": float(rng.random())}
 
 
-def _groom(template, vertices, species, breed, rng, fur_res, strand_points):
+def _groom(template, vertices, species, breed, rng, fur_res, strand_points, texture=None, tip_light=None):
     f = template.faces
     shape = (fur_res, fur_res)
     root_face = rng.integers(0, len(f), shape)

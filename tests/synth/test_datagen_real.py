@@ -24,7 +24,7 @@ def _standin_texture(template, species, breed, rng, res):
     return (0.3 + 0.4 * rng.random((res, res, 3))).astype(np.float32), {"standin": True}
 
 
-def _standin_groom(template, vertices, species, breed, rng, fur_res, strand_points):
+def _standin_groom(template, vertices, species, breed, rng, fur_res, strand_points, texture=None, tip_light=None):
     face, bary, valid = template.uv_cell_lookup(fur_res)
     n = template.vertex_normals(vertices)
     nr = np.einsum("hwk,hwkc->hwc", bary, n[template.faces[face]])
