@@ -20,6 +20,9 @@ from typing import Callable, Iterable, Mapping
 
 import numpy as np
 
+from animallift.synth.groom_io import dequantize_int8 as dequantize_offsets  # noqa: F401
+from animallift.synth.groom_io import quantize_int8 as quantize_offsets  # noqa: F401
+
 SAMPLE_ID = re.compile(r"^\d{6}$")
 TMP_PREFIX = ".tmp-"
 SPLITS = ("train", "val", "test")
@@ -149,24 +152,7 @@ def to_uint8(img: np.ndarray) -> np.ndarray:
 
 
 # ---------------------------------------------------------------- fur quantisation
-def quantize_offsets(offsets: np.ndarray, mask: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """int8 quantisation with a per-axis scale (the paper's release format).
-
-    ``offsets`` float [Hf,Wf,S-1,3] metres; cells outside ``mask`` [Hf,Wf] are stored as 0. scale = max|offset| per
-    axis / 127 (metres per unit; 1.0 for an all-zero axis). Returns (q int8 [Hf,Wf,S-1,3], scale float32 [3]);
-    offsets ≈ q * scale with error ≤ scale / 2.
-    """
-    off = np.asarray(offsets, dtype=np.float64)
-    if mask is not None:
-        off = np.where(np.asarray(mask, dtype=bool)[..., None, None], off, 0.0)
-    peak = np.abs(off).reshape(-1, 3).max(axis=0) if off.size else np.zeros(3)
-    scale = np.where(peak > 0, peak / 127.0, 1.0).astype(np.float32)
-    q = np.clip(np.rint(off / scale.astype(np.float64)), -127, 127).astype(np.int8)
-    return q, scale
-
-
-def dequantize_offsets(q: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    return q.astype(np.float32) * np.asarray(scale, dtype=np.float32)
+# the int8 release format has one implementation, in groom_io (imported at the top as quantize/dequantize_offsets)
 
 
 # ---------------------------------------------------------------- sample directories

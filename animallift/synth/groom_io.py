@@ -1,6 +1,6 @@
 """Groom storage: int8 offsets with a per-axis scale (the paper's release format) or float16, and npz files.
 
-The quantisation matches animallift.synth.datagen_io.quantize_offsets (and docs/contracts.md §2):
+This is the one implementation of the format (docs/contracts.md §2); datagen and the dataset readers use it:
 scale = max |offset| per axis / 127 (metres per unit; 1.0 for an all-zero axis), q = round(offset / scale),
 so |offset − q·scale| ≤ scale / 2 per axis.
 """
@@ -26,8 +26,8 @@ def quantize_int8(offsets: np.ndarray, mask: np.ndarray | None = None) -> tuple[
 
 
 def dequantize_int8(q: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    """float32 offsets = q · scale."""
-    return q.astype(np.float32) * np.asarray(scale, dtype=np.float32)
+    """float32 offsets = q · scale (scale float [3], metres per unit per axis)."""
+    return np.asarray(q).astype(np.float32) * np.asarray(scale, dtype=np.float32).reshape(3)
 
 
 def to_float16(offsets: np.ndarray) -> np.ndarray:

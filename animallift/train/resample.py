@@ -11,11 +11,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-
-def dequantise_offsets(offsets_q: np.ndarray, offset_scale: np.ndarray) -> np.ndarray:
-    """int8 [Hf,Wf,S−1,3] × float32 [3] (metres per unit, per axis) -> float32 [Hf,Wf,S−1,3] metres."""
-    scale = np.asarray(offset_scale, dtype=np.float32).reshape(3)
-    return np.asarray(offsets_q).astype(np.float32) * scale
+from animallift.synth.groom_io import dequantize_int8 as dequantise_offsets  # noqa: F401  (the format's one owner)
 
 
 def resize_texture(texture: torch.Tensor, res: int) -> torch.Tensor:
