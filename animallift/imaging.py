@@ -10,17 +10,14 @@ atomically (temp file in the same folder, then ``os.replace``), so a reader neve
 """
 from __future__ import annotations
 
-import contextlib
 import hashlib
-import os
-import uuid
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 import OpenImageIO as oiio
 
+from animallift.atomic import atomic_output  # noqa: F401  (re-exported: the writers below use it)
 from animallift.errors import InputError
 
 SUPPORTED_FORMATS = {"jpeg": "JPEG", "png": "PNG", "tiff": "TIFF", "openexr": "EXR", "webp": "WebP"}
@@ -122,21 +119,6 @@ def load_image(path: str | Path) -> LoadedImage:
 
 
 # ------------------------------------------------------------------------------------------------ writing
-@contextlib.contextmanager
-def atomic_output(path: str | Path) -> Iterator[Path]:
-    """Yield a temporary path beside ``path`` (same suffix, so writers pick the right format); on success it
-    is renamed onto ``path`` in one step, on failure it is removed and ``path`` is left untouched."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # a unique name the writer creates itself (mkstemp would leave mode 0600 on the final file)
-    tmp = path.parent / f".{path.stem}.{uuid.uuid4().hex[:12]}.tmp{path.suffix}"
-    try:
-        yield tmp
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
 def _as_hwc(array: np.ndarray) -> np.ndarray:
     a = np.asarray(array)
     if a.ndim == 2:

@@ -13,13 +13,13 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
+from animallift.atomic import atomic_output
 from animallift.canon.cage import build_cage
 from animallift.canon.parts import PART_NAMES, cage_face_parts
 from animallift.canon.rig import joint_definitions, regressor_matrix
@@ -272,11 +272,8 @@ def load_template(config: TemplateConfig | None = None) -> CanonicalTemplate:
             pass  # unreadable cache entry: rebuild and overwrite below
     t = build_template(cfg)
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".template-", suffix=".npz", dir=path.parent)
-        with os.fdopen(fd, "wb") as fh:
+        with atomic_output(path) as tmp, open(tmp, "wb") as fh:
             np.savez(fh, face_chart=np.array(t.face_chart), **{k: getattr(t, k) for k in _ARRAYS})
-        os.replace(tmp, path)
     except OSError:
         pass  # a read-only home is fine: the template was built in memory
     return t

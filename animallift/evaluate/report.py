@@ -5,12 +5,11 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from animallift.atomic import atomic_write_bytes
 from animallift.evaluate.suite import EvalResult
 
 COLUMNS = ("cd_l1", "l1_hair_cm", "l2_hair_cm", "tex_l1", "psnr", "ssim", "cat_agree", "cat_agree_coarse",
@@ -32,19 +31,6 @@ def rows_json(res: EvalResult) -> dict:
     """``{"rows": [...], "unavailable": {...}}`` — the object ``pipeline eval --json`` prints."""
     rows = [{k: json_safe(v) for k, v in r.items()} for r in res.summary]
     return {"rows": rows, "unavailable": dict(res.unavailable)}
-
-
-def _atomic_write_bytes(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def _fmt(v) -> str:
@@ -140,10 +126,10 @@ def write_report(res: EvalResult, out_dir: str | Path, title: str) -> dict[str, 
     full = rows_json(res)
     full["sheet_columns"] = res.sheet_header
     full["samples"] = [{k: json_safe(v) for k, v in r.items()} for r in res.samples]
-    _atomic_write_bytes(paths["json"], (json.dumps(full, indent=1, sort_keys=False) + "\n").encode())
-    _atomic_write_bytes(paths["md"], markdown_report(res, title).encode())
-    _atomic_write_bytes(paths["csv"], csv_text(res.summary).encode())
-    _atomic_write_bytes(paths["per_sample"], csv_text(res.samples).encode())
+    atomic_write_bytes(paths["json"], (json.dumps(full, indent=1, sort_keys=False) + "\n").encode())
+    atomic_write_bytes(paths["md"], markdown_report(res, title).encode())
+    atomic_write_bytes(paths["csv"], csv_text(res.summary).encode())
+    atomic_write_bytes(paths["per_sample"], csv_text(res.samples).encode())
     if res.sheet:
         write_png(paths["sheet"], sheet_image(res.sheet))
     else:

@@ -20,6 +20,7 @@ from typing import Callable, Iterable, Mapping
 
 import numpy as np
 
+from animallift.atomic import atomic_output, atomic_write_bytes  # noqa: F401  (atomic_write_bytes is re-exported)
 from animallift.synth.groom_io import dequantize_int8 as dequantize_offsets  # noqa: F401
 from animallift.synth.groom_io import quantize_int8 as quantize_offsets  # noqa: F401
 
@@ -34,19 +35,6 @@ def sample_id(index: int) -> str:
 
 
 # ---------------------------------------------------------------- atomic single files
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temp file in the same folder and ``os.replace``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-
-
 def json_bytes(obj) -> bytes:
     """Canonical JSON (sorted keys, 2-space indent, trailing newline); numpy values become lists/scalars."""
     return (json.dumps(jsonable(obj), sort_keys=True, indent=2, allow_nan=False) + "\n").encode()
@@ -117,21 +105,16 @@ def write_image(path: Path, pixels: np.ndarray) -> None:
     fmt = {np.dtype(np.uint8): "uint8", np.dtype(np.float32): "float"}.get(px.dtype)
     if fmt is None:
         raise TypeError(f"{path.name}: pixels must be uint8 or float32, got {px.dtype}")
-    tmp = path.with_name(f".{path.stem}.{uuid.uuid4().hex}{path.suffix}")  # OIIO picks the format by suffix
-    out = oiio.ImageOutput.create(str(tmp))
-    if out is None:
-        raise OSError(f"OpenImageIO cannot write {path.suffix} files: {oiio.geterror()}")
-    try:
+    with atomic_output(path) as tmp:  # same suffix: OIIO picks the format by it
+        out = oiio.ImageOutput.create(str(tmp))
+        if out is None:
+            raise OSError(f"OpenImageIO cannot write {path.suffix} files: {oiio.geterror()}")
         spec = oiio.ImageSpec(px.shape[1], px.shape[0], px.shape[2], fmt)
         if path.suffix.lower() == ".exr":
             spec.attribute("compression", "zip")
             spec.attribute("DateTime", "1970:01:01 00:00:00")  # the EXR writer stamps "now" otherwise
         if not (out.open(str(tmp), spec) and out.write_image(px) and out.close()):
             raise OSError(f"writing {path}: {out.geterror()}")
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
 
 
 def read_image(path: Path) -> np.ndarray:

@@ -7,12 +7,10 @@ so |offset − q·scale| ≤ scale / 2 per axis.
 from __future__ import annotations
 
 import io
-import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
+from animallift.atomic import atomic_write_bytes
 
 def quantize_int8(offsets: np.ndarray, mask: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(q int8 [...,3], scale float32 [3]) for offsets float [Hf,Wf,S-1,3] metres (cells outside mask → 0)."""
@@ -53,16 +51,7 @@ def save_groom(path, groom, fmt: str = "int8") -> None:
                   colors=groom.colors.astype(np.float32), preset=np.array(groom.preset))
     buf = io.BytesIO()
     np.savez_compressed(buf, **arrays)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(buf.getvalue())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    atomic_write_bytes(path, buf.getvalue())
 
 
 def load_offsets(path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from animallift.atomic import atomic_output, atomic_write_bytes, atomic_write_json, atomic_write_text  # noqa: F401  (re-exported)
 from animallift.errors import InputError
 
 
@@ -55,41 +55,16 @@ def write_image_u8(path: str | os.PathLike, pixels: np.ndarray) -> None:
     if pixels.ndim == 2:
         pixels = pixels[:, :, None]
     height, width, nchan = pixels.shape
-    tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}{path.suffix}")
-    out = oiio.ImageOutput.create(str(tmp))
-    if out is None:
-        raise InputError(f"cannot write image {path}: {oiio.geterror()}")
-    try:
-        if not out.open(str(tmp), oiio.ImageSpec(width, height, nchan, oiio.UINT8)):
-            raise InputError(f"cannot write image {path}: {out.geterror()}")
-        out.write_image(pixels)
-    finally:
-        out.close()
-    os.replace(tmp, path)
-
-
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temp file in the same folder and ``os.replace``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))
-
-
-def atomic_write_json(path: str | os.PathLike, obj) -> None:
-    """Sorted-key, indented JSON (same object -> same bytes)."""
-    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True) + "\n")
+    with atomic_output(path) as tmp:
+        out = oiio.ImageOutput.create(str(tmp))
+        if out is None:
+            raise InputError(f"cannot write image {path}: {oiio.geterror()}")
+        try:
+            if not out.open(str(tmp), oiio.ImageSpec(width, height, nchan, oiio.UINT8)):
+                raise InputError(f"cannot write image {path}: {out.geterror()}")
+            out.write_image(pixels)
+        finally:
+            out.close()
 
 
 def read_json(path: str | os.PathLike, what: str = "file"):
