@@ -151,7 +151,8 @@ def _ground(camera: Camera, res: int, rng: np.random.Generator) -> tuple[torch.T
     ang = rng.uniform(0, 2 * math.pi)
     rot = torch.tensor([[math.cos(ang), -math.sin(ang)], [math.sin(ang), math.cos(ang)]], dtype=torch.float32)
     hit_t = -eye_t[2] / torch.where(d[..., 2] < -1e-6, d[..., 2], torch.full_like(d[..., 2], -1e-6))
-    hits = (d[..., 2] < -1e-4) & (hit_t < 200)
+    hits = (d[..., 2] < -1e-4) & (hit_t > 0) & (hit_t < 200)
+    hit_t = torch.where(hits, hit_t, torch.zeros_like(hit_t))  # misses: finite, masked out by `soft` below
     p = eye_t[:2] + d[..., :2] * hit_t[..., None]
     uv = (p @ rot.T) / tile + torch.from_numpy(rng.uniform(0, 2, size=2).astype(np.float32))
     # Poor man's mip-mapping: blend towards blurred copies / the mean colour as the pixel footprint on the

@@ -159,6 +159,9 @@ class CameraSamplerConfig:
     """look-at offset as a fraction of the bounding radius (animal not always centred)"""
     roll_deg: float = 4.0
     azimuth_deg: tuple[float, float] = field(default=(0.0, 360.0))
+    min_eye_height: float = 0.1
+    """lowest eye height above the ground plane z = 0 (metres): a low elevation with a low target would
+    otherwise put the eye under the ground, which no photo shows"""
 
 
 def sample_camera(points: np.ndarray, seed: int, config: CameraSamplerConfig = CameraSamplerConfig()) -> Camera:
@@ -172,7 +175,14 @@ def sample_camera(points: np.ndarray, seed: int, config: CameraSamplerConfig = C
     target = centre + rng.normal(size=3) * config.target_jitter * radius
     roll = float(rng.uniform(-config.roll_deg, config.roll_deg))
     cam = Camera(az, el, framing_distance(radius, fov, fill), fov, tuple(float(v) for v in target), roll)
-    return fit_distance(points, cam, fill)
+    cam = fit_distance(points, cam, fill)
+    for _ in range(4):  # raise the elevation until the eye clears the ground (reframing moves it a little)
+        if cam.eye[2] >= config.min_eye_height - 1e-9:
+            break
+        need = (config.min_eye_height - cam.target[2]) / cam.distance
+        el = max(cam.elevation_deg, math.degrees(math.asin(min(1.0, need))) + 0.5)
+        cam = fit_distance(points, replace(cam, elevation_deg=el), fill)
+    return cam
 
 
 def turntable_cameras(points: np.ndarray, elevation_deg: float = TURNTABLE_ELEVATION,

@@ -139,6 +139,27 @@ def test_camera_sampler_is_seeded_and_frames_the_animal():
     assert Camera.from_dict(a.to_dict()) == a
 
 
+def test_camera_sampler_keeps_the_eye_above_the_ground():
+    # a low animal and the lowest elevations: before the fix, 1 % of dataset cameras sat under the ground
+    # plane and their sky rendered as NaN (stored as black)
+    v, *_ = _sphere(r=0.15, z=0.15)
+    from animallift.synth.render.camera import CameraSamplerConfig
+
+    low = CameraSamplerConfig(elevation_deg=(-5.0, -4.0))
+    for s in range(30):
+        cam = sample_camera(v, seed=s, config=low)
+        assert cam.eye[2] >= low.min_eye_height - 1e-6
+        xy, z = cam.project(v, 64)
+        assert (z > 0).all() and ((xy >= 0) & (xy < 64)).all(1).mean() > 0.97
+
+
+def test_ground_background_is_finite_for_an_eye_under_the_ground():
+    under = Camera(250.0, -5.0, 3.4, 23.0, (-0.19, 0.07, 0.23))  # the camera of dataset sample 3072
+    assert under.eye[2] < 0
+    for seed in range(4):
+        assert torch.isfinite(make_background(under, 32, seed=seed, kind="ground").image).all()
+
+
 @pytest.mark.parametrize("kind", ["ground", "studio", "photo", "noise"])
 def test_background_kinds(kind):
     bg = make_background(CAM, 32, seed=1, kind=kind)
