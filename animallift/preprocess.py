@@ -148,3 +148,47 @@ def preprocess(image: LoadedImage, *, bbox: str | tuple | None = None,
     if image.mask is not None:
         mask, _ = square_crop(image.mask, box, config.size, config.margin, 0.0)
     return Preprocessed(image=np.clip(rgb, 0.0, 1.0), mask=mask, box=square, method=method)
+
+
+# The crop `pipeline run` feeds the model (the encode stage), also used by `pipeline eval --photos` so the
+# reference-free metrics see exactly the product's input.
+PIPELINE_CAM_THRESHOLD = 0.1
+"""CAMs peak on the head: a low threshold keeps the body in the crop (training renders show whole animals)."""
+
+
+def crop_box(image: LoadedImage, bbox: tuple[float, float, float, float] | None = None, margin: float = 0.08,
+             find_animal: bool = True) -> tuple[int, int, int, int]:
+    """Square crop box (x0, y0, x1, y1) in pixels of the upright photo, may extend past it: around ``bbox``
+    when given, else the alpha mask's bounding box, else the CAM component of the animal (``find_animal``),
+    else the whole frame; ``margin`` of the longer side is added on each side."""
+    h, w = image.rgb.shape[:2]
+    if bbox is not None:
+        x0, y0, x1, y1 = bbox
+    elif image.mask is not None and (image.mask > 0.5).any():
+        ys, xs = np.nonzero(image.mask > 0.5)
+        x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
+    elif find_animal:
+        x0, y0, x1, y1 = saliency_box(image.rgb, PreprocessConfig(cam_threshold=PIPELINE_CAM_THRESHOLD))
+    else:
+        x0, y0, x1, y1 = 0, 0, w, h
+    side = max(x1 - x0, y1 - y0) * (1 + 2 * margin)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    return (int(round(cx - side / 2)), int(round(cy - side / 2)), int(round(cx + side / 2)),
+            int(round(cy + side / 2)))
+
+
+def model_input(image: LoadedImage, size: int, bbox: tuple[float, float, float, float] | None = None,
+                margin: float = 0.08, find_animal: bool = True) -> np.ndarray:
+    """float32 [3,size,size] in [0,1]: the :func:`crop_box` square (outside the photo = BACKGROUND grey),
+    antialiased bilinear resize."""
+    import torch
+    import torch.nn.functional as F
+
+    x0, y0, x1, y1 = crop_box(image, bbox, margin, find_animal)
+    h, w = image.rgb.shape[:2]
+    canvas = np.full((y1 - y0, x1 - x0, 3), BACKGROUND, np.float32)
+    sx0, sy0, sx1, sy1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+    canvas[sy0 - y0:sy1 - y0, sx0 - x0:sx1 - x0] = image.rgb[sy0:sy1, sx0:sx1]
+    t = torch.from_numpy(canvas).permute(2, 0, 1)[None]
+    t = F.interpolate(t, size=(size, size), mode="bilinear", antialias=True, align_corners=False)
+    return t[0].clamp(0, 1).numpy().astype(np.float32)

@@ -188,17 +188,22 @@ def _add_set_level(res: EvalResult, optional) -> None:
 def evaluate_photos(paths: Sequence[Path], predictor, view_metrics: ViewMetrics, progress: bool = True) -> EvalResult:
     """Reference-free metrics (semantic, NIQE, optional) of the model on real photos: a row per photo + mean."""
     from animallift.imaging import load_image
+    from animallift.preprocess import model_input
 
     res = EvalResult()
     for path in tqdm(paths, desc="eval photos", unit="photo", disable=not progress):
-        img = np.clip(np.rint(load_image(path).rgb * 255.0), 0, 255).astype(np.uint8)
-        pred = predictor.predict(img, None)
+        loaded = load_image(path)
+        img = np.clip(np.rint(loaded.rgb * 255.0), 0, 255).astype(np.uint8)
+        # the model sees what `pipeline run` feeds it: the crop around the animal, not the whole frame
+        size = int(getattr(predictor, "input_size", 256))
+        crop = model_input(loaded, size).transpose(1, 2, 0)
+        crop = np.clip(np.rint(crop * 255.0), 0, 255).astype(np.uint8)
+        pred = predictor.predict(crop, None)
         m, views = view_metrics.metrics(img, pred, tag=predictor.name)
         view_metrics.forget(pred)
         res.samples.append({"method": predictor.name, "condition": "photo", "sample": Path(path).name, **m})
-        if len(res.sheet) < 12:
-            res.sheet.append([img] + [views[i] for i in (0, 1, 3)])
-    res.sheet_header = ["photo", "view 0°", "view 60°", "view 180°"]
+        res.sheet.append([img, crop] + [views[i] for i in (0, 1, 3)])
+    res.sheet_header = ["photo", "model input", "view 0°", "view 60°", "view 180°"]
     mean = summarise(res.samples, lambda r: (r["method"], "mean"))
     if view_metrics.optional is not None:
         mean[0].update(view_metrics.optional.set_level(predictor.name))
