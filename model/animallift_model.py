@@ -63,7 +63,7 @@ class AnimalLiftModel(nn.Module):
         self.fur_channels = 3 * (f.strand_points - 1) + 1
         if f.enabled and not f.flow_matching:
             self.fur = FurHead(d, f.grid, f.strand_points, f.channels, f.blocks, f.heads, f.init_offset_scale_m,
-                               f.density_scale)
+                               f.density_scale, f.mean_prior)
         elif f.enabled:
             self.fur_flow = FlowUNet(self.fur_channels, d, f.flow_channels, cfg.flow.res_blocks, cfg.flow.heads,
                                      cfg.flow.time_dim, cfg.flow.groups, cfg.flow.self_attention)
@@ -147,17 +147,10 @@ class AnimalLiftModel(nn.Module):
         if stage != "joint":
             raise AnimalLiftError(f"unknown training stage '{stage}'; use one of {', '.join(STAGES)}")
         enc = self.encode(batch["image"])
-        verts, dv = self.geometry(enc.tokens)
-        out = mesh_loss(verts, batch["vertices"], dv, self.template_vertices, self.topology, L.lambda_edge,
-                        L.lambda_lap, L.lambda_reg, L.geometric_regularisation)
-        total = L.w_mesh * out["mesh"]
+        out = self.head_losses(enc.tokens, batch)
+        total = out.pop("total")
         ctx = enc.context()
-        if self.fur is not None:
-            off, dens = self.fur(enc.tokens)
-            out.update(fur_loss(off, dens, batch["fur_offsets"], batch["fur_density"], batch["fur_mask"],
-                                L.fur_fg_weight, L.fur_density_weight, L.fur_unit_m))
-            total = total + L.w_fur * out["fur"]
-        elif self.fur_flow is not None:
+        if self.fur_flow is not None:
             target = fur_to_map(batch["fur_offsets"], batch["fur_density"], L.fur_unit_m)
             w = 1.0 + (L.fur_fg_weight - 1.0) * batch["fur_mask"].float()[:, None]
             out["fur_flow"] = fm.flow_matching_loss(self.fur_flow, target, ctx, w, 0.0, generator)
@@ -171,6 +164,23 @@ class AnimalLiftModel(nn.Module):
         else:
             out["tex"] = fm.flow_matching_loss(self.flow, z0, ctx, w, self.cfg.flow.cfg_dropout, generator)
         out["total"] = total + L.w_tex * out["tex"]
+        return out
+
+    def head_losses(self, tokens: torch.Tensor, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        """Losses of the regression heads on final tokens [B,L,D]: the mesh terms, the fur-head terms (when the
+        model has a fur head, not a fur flow) and "total" = w_mesh mesh + w_fur fur. Shared by the joint stage
+        and head training on cached tokens (animallift/train/heads.py), so both optimise the same objective."""
+        L = self.cfg.loss
+        verts, dv = self.geometry(tokens)
+        out = mesh_loss(verts, batch["vertices"], dv, self.template_vertices, self.topology, L.lambda_edge,
+                        L.lambda_lap, L.lambda_reg, L.geometric_regularisation)
+        total = L.w_mesh * out["mesh"]
+        if self.fur is not None:
+            off, dens = self.fur(tokens)
+            out.update(fur_loss(off, dens, batch["fur_offsets"], batch["fur_density"], batch["fur_mask"],
+                                L.fur_fg_weight, L.fur_density_weight, L.fur_unit_m))
+            total = total + L.w_fur * out["fur"]
+        out["total"] = total
         return out
 
     def set_stage(self, stage: str) -> None:

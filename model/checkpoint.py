@@ -13,7 +13,6 @@ config.json names the sha256 of the weights, so a torn pair is detected on load.
 from __future__ import annotations
 
 import copy
-import hashlib
 import json
 import os
 import tempfile
@@ -36,11 +35,9 @@ class CheckpointError(AnimalLiftError):
 
 
 def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
+    from animallift.imaging import file_digest
+
+    return file_digest(path)
 
 
 INFERENCE_OMITS = ("ae.encoder.",)

@@ -88,6 +88,10 @@ class FurConfig:
     """Initial value of the learned output scale (metres per unit of network output)."""
     density_scale: float = 1.0
     """Child strands per unit of (softplus) network output; set near the data's typical child count."""
+    mean_prior: bool = False
+    """Predict the fur map as a residual on a stored mean groom (offsets and density of the training set, set by
+    `pipeline train-heads`): an untrained head outputs the mean groom, as the geometry head outputs the mean
+    template. Costs a [grid,grid,S-1,3] buffer in the weights."""
     flow_matching: bool = False
     """Ablation "w/ flow matching on fur": the fur map is sampled by a conditional flow instead of regressed."""
     flow_channels: list[int] = field(default_factory=lambda: [32, 64, 128])
@@ -261,6 +265,9 @@ def validate_config(cfg: ModelConfig) -> ModelConfig:
         raise ConfigError(f"fur.grid {cfg.fur.grid} must be divisible by 2**len(fur.channels) = {up}")
     if cfg.fur.strand_points < 2:
         raise ConfigError("fur.strand_points must be >= 2 (root + at least one point)")
+    if cfg.fur.mean_prior and cfg.fur.flow_matching:
+        raise ConfigError("fur.mean_prior applies to the regression fur head; set fur.flow_matching: false or "
+                          "fur.mean_prior: false")
     down = 2 ** (len(cfg.autoencoder.channels) - 1)
     if cfg.autoencoder.resolution % down:
         raise ConfigError(f"autoencoder.resolution {cfg.autoencoder.resolution} must be divisible by {down}")

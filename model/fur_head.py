@@ -62,8 +62,14 @@ class FurHead(nn.Module):
     """tokens [B,L,D] -> (offsets [B,Hf,Wf,S-1,3] metres, density [B,Hf,Wf])."""
 
     def __init__(self, dim: int, grid: int, strand_points: int, channels: list[int], blocks: int = 2,
-                 heads: int = 6, init_offset_scale_m: float = 0.01, density_scale: float = 1.0):
+                 heads: int = 6, init_offset_scale_m: float = 0.01, density_scale: float = 1.0,
+                 mean_prior: bool = False):
         super().__init__()
+        self.mean_prior = bool(mean_prior)
+        if self.mean_prior:
+            # the mean groom: offsets [Hf,Wf,S-1,3] metres, and the density as a pre-softplus logit [Hf,Wf]
+            self.register_buffer("mean_offsets", torch.zeros(grid, grid, strand_points - 1, 3))
+            self.register_buffer("mean_density_logit", torch.zeros(grid, grid))
         self.grid = grid
         # child counts are O(10): a fixed output scale lets a unit-scale network reach them in few steps
         self.density_scale = float(density_scale)
@@ -82,8 +88,25 @@ class FurHead(nn.Module):
 
     def split(self, raw: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """raw [B,3(S-1)+1,Hf,Wf] -> (offsets [B,Hf,Wf,S-1,3] metres, density [B,Hf,Wf] >= 0)."""
+        if self.mean_prior:
+            raw = torch.cat([raw[:, :-1], raw[:, -1:] + self.mean_density_logit[None, None]], dim=1)
         off, dens = split_fur_map(raw, self.strand_points, self.log_scale.exp(), density_softplus=True)
+        if self.mean_prior:
+            off = off + self.mean_offsets[None]
         return off, dens * self.density_scale
+
+    @torch.no_grad()
+    def set_mean_prior(self, offsets: torch.Tensor, density: torch.Tensor) -> None:
+        """Store the mean groom (offsets [Hf,Wf,S-1,3] metres, density [Hf,Wf] child strands per guide) and zero
+        the output convolution, so the head outputs exactly that groom until it is trained further."""
+        if not self.mean_prior:
+            raise ValueError("this fur head was built without mean_prior (config fur.mean_prior: false)")
+        self.mean_offsets.copy_(offsets.to(self.mean_offsets))
+        # inverse softplus of density / scale; floor 1e-3 keeps the logit finite in furless cells
+        d = (density.to(self.mean_density_logit) / self.density_scale).clamp_min(1e-3)
+        self.mean_density_logit.copy_(d + torch.log(-torch.expm1(-d)))
+        nn.init.zeros_(self.decoder.out.weight)
+        nn.init.zeros_(self.decoder.out.bias)
 
     def forward(self, tokens: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         return self.split(self.raw(tokens))

@@ -128,6 +128,7 @@ def ae_crop(batch: dict, side: int, seed: int, index: int) -> dict:
     return out
 
 
+@torch.no_grad()
 def validate(model, val_ds, stage: str, step: int, uv_mask, batch_size: int, opts: TrainOptions, run: Path,
              device, seed: int) -> dict:
     """Mean val losses over ``opts.val_batches`` batches and the sheet PNG; global RNGs are left untouched."""
@@ -189,6 +190,13 @@ def train(opts: TrainOptions, template=None) -> dict:
         val_ds = open_dataset(opts.data, "val", spec, template)
     except InputError:
         val_ds = None  # no val split: training still runs, without val rows or sheets
+    fur = getattr(model, "fur", None)
+    if resume is None and fur is not None and getattr(fur, "mean_prior", False):
+        from animallift.train.heads import mean_groom
+        from animallift.train.feature_cache import load_head_targets
+
+        offsets, density = mean_groom(load_head_targets(train_ds, opts.progress and info.is_main))
+        fur.set_mean_prior(offsets.to(device), density.to(device))
     uv_mask = torch.from_numpy(np.asarray(template.uv_mask(spec.texture_res), dtype=bool))[None, None].to(device)
     accum, batch = max(1, int(tc.grad_accum)), int(tc.batch_size)
     stream = SampleStream(train_ds, int(tc.seed), augment=True)

@@ -17,19 +17,6 @@ from animallift.train.loop import TrainOptions, train
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
 
-@pytest.fixture(autouse=True)
-def _one_thread():
-    torch.set_num_threads(1)
-    yield
-
-
-@pytest.fixture(scope="module")
-def template():
-    from animallift.canon.template import load_template
-
-    return load_template()
-
-
 @pytest.fixture(scope="module")
 def data(tmp_path_factory, template):
     cfg = yaml.safe_load((CONFIGS / "tiny.yaml").read_text())
