@@ -54,7 +54,8 @@ class AnimalLiftModel(nn.Module):
         self.color = (ColorEncoder(d, cfg.color.bins, cfg.color.quantiles, cfg.color.hidden)
                       if cfg.color.enabled else None)
         g = cfg.geometry
-        self.geometry = GeometryHead(d, verts, g.blocks, g.heads, g.mlp_ratio, g.score_hidden, g.hidden, g.dropout)
+        self.geometry = GeometryHead(d, verts, g.blocks, g.heads, g.mlp_ratio, g.score_hidden, g.hidden, g.dropout,
+                                     len(g.species))
         self.topology = MeshTopology(np.asarray(template.faces), verts.shape[0])
         self.register_buffer("template_vertices", verts.clone(), persistent=False)
         f = cfg.fur
@@ -83,6 +84,15 @@ class AnimalLiftModel(nn.Module):
     def predict_geometry(self, enc: EncoderOutput) -> torch.Tensor:
         """-> vertices [B,N,3] float32, metres, canonical frame (zero pose)."""
         return self.geometry(enc.tokens)[0]
+
+    def predict_species(self, enc: EncoderOutput) -> dict[str, torch.Tensor] | None:
+        """Species probabilities {name: [B]} of the geometry head's species prior (None without one)."""
+        names = list(self.cfg.geometry.species)
+        if not names:
+            return None
+        _, logits = self.geometry.offsets_and_logits(enc.tokens)
+        p = logits.softmax(-1)
+        return {name: p[:, i] for i, name in enumerate(names)}
 
     def predict_fur(self, enc: EncoderOutput, seed: int = 0) -> tuple[torch.Tensor, torch.Tensor]:
         """-> (offsets [B,Hf,Wf,S-1,3] metres, root-relative, canonical frame; density [B,Hf,Wf] >= 0)."""
@@ -166,22 +176,36 @@ class AnimalLiftModel(nn.Module):
         out["total"] = total + L.w_tex * out["tex"]
         return out
 
-    def head_losses(self, tokens: torch.Tensor, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    def head_losses(self, tokens: torch.Tensor, batch: dict[str, torch.Tensor],
+                    heads: tuple[str, ...] = ("geometry", "fur")) -> dict[str, torch.Tensor]:
         """Losses of the regression heads on final tokens [B,L,D]: the mesh terms, the fur-head terms (when the
-        model has a fur head, not a fur flow) and "total" = w_mesh mesh + w_fur fur. Shared by the joint stage
+        model has a fur head, not a fur flow), "species_ce" (species prior, when batch has "species" int64 [B]
+        in the order of cfg.geometry.species) and "total" = w_mesh mesh + w_fur fur + species_weight species_ce. Shared by the joint stage
         and head training on cached tokens (animallift/train/heads.py), so both optimise the same objective."""
         L = self.cfg.loss
-        verts, dv = self.geometry(tokens)
-        out = mesh_loss(verts, batch["vertices"], dv, self.template_vertices, self.topology, L.lambda_edge,
-                        L.lambda_lap, L.lambda_reg, L.geometric_regularisation)
-        total = L.w_mesh * out["mesh"]
-        if self.fur is not None:
+        total = tokens.new_zeros(())
+        out: dict[str, torch.Tensor] = {}
+        if "geometry" in heads:
+            out, total = self._geometry_losses(tokens, batch)
+        if self.fur is not None and "fur" in heads:
             off, dens = self.fur(tokens)
             out.update(fur_loss(off, dens, batch["fur_offsets"], batch["fur_density"], batch["fur_mask"],
                                 L.fur_fg_weight, L.fur_density_weight, L.fur_unit_m))
             total = total + L.w_fur * out["fur"]
         out["total"] = total
         return out
+
+    def _geometry_losses(self, tokens: torch.Tensor, batch: dict[str, torch.Tensor]):
+        L = self.cfg.loss
+        dv, logits = self.geometry.offsets_and_logits(tokens)
+        verts = self.geometry.mean_vertices[None] + dv
+        out = mesh_loss(verts, batch["vertices"], dv, self.template_vertices, self.topology, L.lambda_edge,
+                        L.lambda_lap, L.lambda_reg, L.geometric_regularisation, L.lambda_shape)
+        total = L.w_mesh * out["mesh"]
+        if logits is not None and "species" in batch and L.species_weight > 0:
+            out["species_ce"] = torch.nn.functional.cross_entropy(logits, batch["species"])
+            total = total + L.species_weight * out["species_ce"]
+        return out, total
 
     def set_stage(self, stage: str) -> None:
         """requires_grad for one training stage: "ae" trains only the autoencoder; "joint" trains everything

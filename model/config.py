@@ -69,6 +69,10 @@ class GeometryConfig:
     hidden: int = 1024
     """Width of the two hidden layers of the 3-layer output MLP."""
     dropout: float = 0.1
+    species: list[str] = field(default_factory=list)
+    """Species prior (ours; empty = the paper's head): a classifier over these species on the pooled feature
+    mixes their mean shapes (stored offsets, set from the training split by `pipeline train-heads` / `train`),
+    and the MLP adds the residual. The classifier is also reported (`predict_species`)."""
 
 
 @dataclass
@@ -139,6 +143,12 @@ class LossConfig:
     lambda_edge: float = 1.0
     lambda_lap: float = 1.0
     lambda_reg: float = 0.01
+    lambda_shape: float = 0.0
+    species_weight: float = 0.0
+    """Weight of the species cross-entropy of the geometry head's species prior (needs batch["species"])."""
+    """Weight of L_shape (ours; 0 = the paper's loss): the vertex L1 after each mesh is centred and scaled to unit
+    RMS radius. A photo barely shows absolute size, and in metres the size error swamps the proportions that
+    CD-L1 (unit box + similarity ICP) measures; this term rewards the proportions alone."""
     geometric_regularisation: bool = True
     """Ablation "w/o geometric regularisation" when false (edge, Laplacian and offset terms dropped)."""
     fur_fg_weight: float = 2.0

@@ -70,6 +70,11 @@ class FurHead(nn.Module):
             # the mean groom: offsets [Hf,Wf,S-1,3] metres, and the density as a pre-softplus logit [Hf,Wf]
             self.register_buffer("mean_offsets", torch.zeros(grid, grid, strand_points - 1, 3))
             self.register_buffer("mean_density_logit", torch.zeros(grid, grid))
+            # one length gain per photo on the mean groom (exp of a zero-initialised linear map of the pooled
+            # tokens): fur length is what a photo shows best, and a global gain generalises to unseen breeds
+            self.length_gain = nn.Linear(dim, 1)
+            nn.init.zeros_(self.length_gain.weight)
+            nn.init.zeros_(self.length_gain.bias)
         self.grid = grid
         # child counts are O(10): a fixed output scale lets a unit-scale network reach them in few steps
         self.density_scale = float(density_scale)
@@ -81,18 +86,25 @@ class FurHead(nn.Module):
 
     def raw(self, tokens: torch.Tensor) -> torch.Tensor:
         """tokens [B,L,D] -> raw map [B,3(S-1)+1,Hf,Wf] (offset channels ordered point-major: p0.xyz, p1.xyz, ...)."""
+        return self._raw_and_gain(tokens)[0]
+
+    def _raw_and_gain(self, tokens: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
         x = tokens
         for blk in self.blocks:
             x = blk(x)
-        return self.decoder(tokens_to_map(self.norm(x)))
+        x = self.norm(x)
+        gain = self.length_gain(x.mean(dim=1)).exp() if self.mean_prior else None  # [B,1]
+        return self.decoder(tokens_to_map(x)), gain
 
-    def split(self, raw: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """raw [B,3(S-1)+1,Hf,Wf] -> (offsets [B,Hf,Wf,S-1,3] metres, density [B,Hf,Wf] >= 0)."""
+    def split(self, raw: torch.Tensor, gain: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """raw [B,3(S-1)+1,Hf,Wf] -> (offsets [B,Hf,Wf,S-1,3] metres, density [B,Hf,Wf] >= 0); ``gain`` [B,1]
+        scales the mean groom (mean_prior only; None = 1)."""
         if self.mean_prior:
             raw = torch.cat([raw[:, :-1], raw[:, -1:] + self.mean_density_logit[None, None]], dim=1)
         off, dens = split_fur_map(raw, self.strand_points, self.log_scale.exp(), density_softplus=True)
         if self.mean_prior:
-            off = off + self.mean_offsets[None]
+            g = torch.ones(raw.shape[0], 1, device=raw.device, dtype=raw.dtype) if gain is None else gain
+            off = off + g.view(-1, 1, 1, 1, 1) * self.mean_offsets[None]
         return off, dens * self.density_scale
 
     @torch.no_grad()
@@ -109,7 +121,7 @@ class FurHead(nn.Module):
         nn.init.zeros_(self.decoder.out.bias)
 
     def forward(self, tokens: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        return self.split(self.raw(tokens))
+        return self.split(*self._raw_and_gain(tokens))
 
 
 def split_fur_map(raw: torch.Tensor, strand_points: int, scale: torch.Tensor | float,

@@ -30,10 +30,16 @@ class GeometryHead(nn.Module):
     checkpoint carries the V_mean it was trained with."""
 
     def __init__(self, dim: int, mean_vertices: torch.Tensor, blocks: int = 2, heads: int = 6,
-                 mlp_ratio: float = 4.0, score_hidden: int = 256, hidden: int = 1024, dropout: float = 0.1):
+                 mlp_ratio: float = 4.0, score_hidden: int = 256, hidden: int = 1024, dropout: float = 0.1,
+                 species: int = 0):
         super().__init__()
         n = mean_vertices.shape[0]
         self.register_buffer("mean_vertices", mean_vertices.detach().float().clone())
+        self.species = int(species)
+        if self.species:
+            # mean shape of each species minus V_mean [K,N,3]; the classifier's softmax mixes them
+            self.register_buffer("species_offsets", torch.zeros(self.species, n, 3))
+            self.species_logits = nn.Linear(dim, self.species)
         self.blocks = nn.ModuleList(TokenBlock(dim, heads, mlp_ratio, dropout) for _ in range(blocks))
         self.norm = nn.LayerNorm(dim)
         self.pool = AttentivePool(dim, score_hidden)
@@ -44,14 +50,30 @@ class GeometryHead(nn.Module):
         nn.init.zeros_(self.mlp[-1].weight)
         nn.init.zeros_(self.mlp[-1].bias)
 
-    def offsets(self, tokens: torch.Tensor) -> torch.Tensor:
-        """tokens [B,L,D] -> dV [B,N,3] (metres)."""
+    def offsets_and_logits(self, tokens: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """tokens [B,L,D] -> (dV [B,N,3] metres, species logits [B,K] or None without a species prior)."""
         x = tokens
         for blk in self.blocks:
             x = blk(x)
-        return self.mlp(self.pool(self.norm(x))).view(tokens.shape[0], -1, 3)
+        h = self.pool(self.norm(x))
+        dv = self.mlp(h).view(tokens.shape[0], -1, 3)
+        if not self.species:
+            return dv, None
+        logits = self.species_logits(h)
+        return dv + torch.einsum("bk,knc->bnc", logits.softmax(-1), self.species_offsets), logits
+
+    def offsets(self, tokens: torch.Tensor) -> torch.Tensor:
+        """tokens [B,L,D] -> dV [B,N,3] (metres)."""
+        return self.offsets_and_logits(tokens)[0]
 
     def forward(self, tokens: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """tokens [B,L,D] -> (vertices [B,N,3], dV [B,N,3])."""
         dv = self.offsets(tokens)
         return self.mean_vertices[None] + dv, dv
+
+    @torch.no_grad()
+    def set_species_prior(self, species_vertices: torch.Tensor) -> None:
+        """Store each species' mean shape [K,N,3] (metres, canonical frame, the config's species order)."""
+        if not self.species:
+            raise ValueError("this geometry head was built without a species prior (config geometry.species)")
+        self.species_offsets.copy_(species_vertices.to(self.species_offsets) - self.mean_vertices[None])

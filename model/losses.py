@@ -43,15 +43,22 @@ class MeshTopology(nn.Module):
         return v - nsum / self.degree[None, :, None]
 
 
+def normalise_shape(v: torch.Tensor) -> torch.Tensor:
+    """[B,N,3] -> the same meshes centred on their vertex mean and scaled to unit RMS radius."""
+    c = v - v.mean(dim=1, keepdim=True)
+    return c / c.pow(2).sum(-1).mean(-1).sqrt().clamp_min(1e-8)[:, None, None]
+
+
 def mesh_loss(pred: torch.Tensor, target: torch.Tensor, offsets: torch.Tensor, template: torch.Tensor,
               topo: MeshTopology, lambda_edge: float, lambda_lap: float, lambda_reg: float,
-              regularise: bool = True) -> dict[str, torch.Tensor]:
-    """L_mesh = L_vert + le L_edge + ll L_lap + lr L_reg.
+              regularise: bool = True, lambda_shape: float = 0.0) -> dict[str, torch.Tensor]:
+    """L_mesh = L_vert + le L_edge + ll L_lap + lr L_reg (+ ls L_shape when lambda_shape > 0, ours).
 
     pred, target [B,N,3] metres; offsets dV [B,N,3]; template V_template [N,3].
     L_vert: mean per-vertex L1 (|dx|+|dy|+|dz| averaged over vertices). L_edge: mean |len_pred - len_target| over
     template edges. L_lap: mean L1 between the uniform Laplacian coordinates of pred and of the template
-    (keeps the template's local surface detail). L_reg: mean L1 of dV. regularise=False drops the last three."""
+    (keeps the template's local surface detail). L_reg: mean L1 of dV. L_shape: L_vert between the meshes normalised by
+    `normalise_shape` (no unit: fractions of the RMS radius). regularise=False drops the last three."""
     out = {"vert": (pred - target).abs().sum(-1).mean()}
     if regularise:
         out["edge"] = (topo.edge_lengths(pred) - topo.edge_lengths(target)).abs().mean()
@@ -60,6 +67,9 @@ def mesh_loss(pred: torch.Tensor, target: torch.Tensor, offsets: torch.Tensor, t
         out["mesh"] = out["vert"] + lambda_edge * out["edge"] + lambda_lap * out["lap"] + lambda_reg * out["reg"]
     else:
         out["mesh"] = out["vert"]
+    if lambda_shape > 0:
+        out["shape"] = (normalise_shape(pred) - normalise_shape(target)).abs().sum(-1).mean()
+        out["mesh"] = out["mesh"] + lambda_shape * out["shape"]
     return out
 
 

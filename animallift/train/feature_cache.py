@@ -7,7 +7,7 @@ the final tokens. With the encoder frozen, the tokens of each augmented view are
 A cache file (safetensors, no pickle) holds, for one split:
     tokens     float16 [M, L, D]   final encoder tokens of M = n_samples x views images
     sample     int64   [M]         row of each view in the split's target arrays
-and metadata {"key": ...}: a hash of the checkpoint weights, the sample ids and image bytes, the view count,
+and metadata {"key": ...}: a hash of the encoder weights, the sample ids and image bytes, the view count,
 the seed and the augmentation config. A file whose key differs is rebuilt, never reused.
 
 The targets of a split (:class:`HeadTargets`) stay in memory in their stored compact form (int8 fur offsets with
@@ -39,13 +39,15 @@ class HeadTargets:
     """Regression targets of one split, row i = dataset sample i.
 
     vertices float32 [n,N,3] metres; fur_q int8 [n,Hf,Wf,S-1,3] with fur_scale float32 [n,3] (metres per unit);
-    density float32 [n,Hf,Wf]; mask bool [n,Hf,Wf]."""
+    density float32 [n,Hf,Wf]; mask bool [n,Hf,Wf]; species int64 [n], index into the species list given to
+    load_head_targets (-1: not in it)."""
 
     vertices: np.ndarray
     fur_q: np.ndarray
     fur_scale: np.ndarray
     density: np.ndarray
     mask: np.ndarray
+    species: np.ndarray
 
     def __len__(self) -> int:
         return int(self.vertices.shape[0])
@@ -55,17 +57,25 @@ class HeadTargets:
         fur_mask [B,Hf,Wf]."""
         q = torch.from_numpy(self.fur_q[rows]).float()
         scale = torch.from_numpy(self.fur_scale[rows]).view(-1, 1, 1, 1, 3)
-        return {"vertices": torch.from_numpy(self.vertices[rows]),
-                "fur_offsets": q * scale,
-                "fur_density": torch.from_numpy(self.density[rows]),
-                "fur_mask": torch.from_numpy(self.mask[rows])}
+        out = {"vertices": torch.from_numpy(self.vertices[rows]),
+               "fur_offsets": q * scale,
+               "fur_density": torch.from_numpy(self.density[rows]),
+               "fur_mask": torch.from_numpy(self.mask[rows])}
+        species = self.species[rows]
+        if (species >= 0).all():
+            out["species"] = torch.from_numpy(species)
+        return out
 
 
-def load_head_targets(ds, progress: bool = False) -> HeadTargets:
-    """Targets of every sample of an AnimalDataset, at its TargetSpec's fur resolution and strand points."""
+def load_head_targets(ds, progress: bool = False, species: list[str] | tuple[str, ...] = ()) -> HeadTargets:
+    """Targets of every sample of an AnimalDataset, at its TargetSpec's fur resolution and strand points;
+    ``species`` orders the species labels."""
     from tqdm import tqdm
 
     spec = ds.spec
+    names = list(species)
+    labels = np.array([names.index(r.get("species")) if r.get("species") in names else -1 for r in ds.records],
+                      dtype=np.int64)
     verts, qs, scales, dens, masks = [], [], [], [], []
     for rec in tqdm(ds.records, desc=f"targets {ds.split}", disable=not progress, dynamic_ncols=True):
         folder = ds.root / "samples" / rec["id"]
@@ -88,7 +98,7 @@ def load_head_targets(ds, progress: bool = False) -> HeadTargets:
         dens.append(density)
         masks.append(mask)
     return HeadTargets(np.stack(verts), np.stack(qs), np.stack(scales).astype(np.float32),
-                       np.stack(dens).astype(np.float32), np.stack(masks))
+                       np.stack(dens).astype(np.float32), np.stack(masks), labels)
 
 
 def images_digest(ds) -> str:
@@ -103,10 +113,20 @@ def images_digest(ds) -> str:
     return h.hexdigest()
 
 
-def cache_key(checkpoint: Path, ds, views: int, seed: int, augment) -> str:
-    """Hash of everything the cached tokens of ``ds`` depend on: the weights, the images (with their ids), the
-    view count, the seed, the augmentation settings and the input resolution."""
-    payload = {"format": CACHE_FORMAT, "weights": file_digest(Path(checkpoint) / "model.safetensors"),
+def encoder_digest(model) -> str:
+    """sha256 over the encoder's tensors (float32 values): the tokens depend on nothing else of a checkpoint,
+    so a head run started from another head run's result reuses its cache."""
+    h = hashlib.sha256()
+    for name, tensor in sorted(model.encoder.state_dict().items()):
+        h.update(name.encode())
+        h.update(tensor.detach().to("cpu", torch.float32).contiguous().numpy().tobytes())
+    return h.hexdigest()
+
+
+def cache_key(model, ds, views: int, seed: int, augment) -> str:
+    """Hash of everything the cached tokens of ``ds`` depend on: the encoder weights, the images (with their
+    ids), the view count, the seed, the augmentation settings and the input resolution."""
+    payload = {"format": CACHE_FORMAT, "weights": encoder_digest(model),
                "images": images_digest(ds), "image_res": ds.spec.image_res, "views": int(views), "seed": int(seed),
                "augment": dataclasses.asdict(augment) if augment is not None else None}
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:24]

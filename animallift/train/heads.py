@@ -10,8 +10,8 @@ colour token, texture flow, autoencoder) is copied unchanged.
 RUN/ after a run:
     feature_cache/{train,val}.safetensors   cached tokens (rebuilt when the checkpoint, ids, views or seed change)
     losses.jsonl, losses.csv, loss_curve.png
-    final/          the checkpoint at the step with the lowest validation loss (model selection on val, never test)
-    summary.json    options, timings, the selected step, first/last/best losses
+    final/          each head at the step of its lowest validation loss (model selection on val, never test)
+    summary.json    options, timings, the selected step of each head, the priors set, first/last/val losses
 """
 from __future__ import annotations
 
@@ -53,6 +53,11 @@ class HeadTrainOptions:
     grad_clip: float = 1.0
     views: int = 4
     """Augmented views per training sample in the token cache (each costs one encoder forward, once)."""
+    heads: tuple[str, ...] = HEADS
+    """Which heads train; the others keep the --init (or --config-rebuilt) weights."""
+    select: dict[str, str] | None = None
+    """Val loss that picks each head's published step; None: {"geometry": "mesh", "fur": "fur"} (the heads'
+    own objectives). "shape" selects the geometry on proportions alone, the val proxy of CD-L1."""
     seed: int = 0
     val_every: int = 250
     log_every: int = 25
@@ -99,11 +104,41 @@ def mean_groom(targets) -> tuple[torch.Tensor, torch.Tensor]:
             torch.from_numpy(targets.density.astype(np.float64).mean(0).astype(np.float32)))
 
 
-def _trainable(model) -> list[torch.nn.Parameter]:
+def species_means(targets, k: int) -> torch.Tensor:
+    """Mean training mesh of each species [k,N,3] (the global mean for a species without samples)."""
+    out = np.repeat(targets.vertices.mean(0, dtype=np.float64)[None], k, axis=0)
+    for i in range(k):
+        sel = targets.species == i
+        if sel.any():
+            out[i] = targets.vertices[sel].mean(0, dtype=np.float64)
+    return torch.from_numpy(out.astype(np.float32))
+
+
+def set_priors(model, targets, fresh: bool = True) -> list[str]:
+    """Set the data priors the config asks for (fur mean groom, geometry species means) from a training
+    split's targets; with ``fresh`` False only those still all zero. Returns the names of the priors set."""
+    done = []
+    fur = getattr(model, "fur", None)
+    if fur is not None and getattr(fur, "mean_prior", False) and (fresh or not bool(fur.mean_offsets.any())):
+        offsets, density = mean_groom(targets)
+        fur.set_mean_prior(offsets.to(fur.mean_offsets.device), density.to(fur.mean_offsets.device))
+        done.append("fur.mean_prior")
+    geo = model.geometry
+    if geo.species and (fresh or not bool(geo.species_offsets.any())):
+        geo.set_species_prior(species_means(targets, geo.species))
+        done.append("geometry.species")
+    return done
+
+
+def _head_state(model, name: str) -> dict[str, torch.Tensor]:
+    return {k: v.detach().clone() for k, v in getattr(model, name).state_dict().items()}
+
+
+def _trainable(model, heads=HEADS) -> list[torch.nn.Parameter]:
     for p in model.parameters():
         p.requires_grad_(False)
     params = []
-    for name in HEADS:
+    for name in heads:
         head = getattr(model, name, None)
         if head is not None:
             for p in head.parameters():
@@ -116,7 +151,7 @@ def _trainable(model) -> list[torch.nn.Parameter]:
 
 @torch.no_grad()
 def evaluate_heads(model, tokens: torch.Tensor, sample: torch.Tensor, targets, batch_size: int,
-                   device) -> dict[str, float]:
+                   device, heads: tuple[str, ...] = HEADS) -> dict[str, float]:
     """Mean head losses over every cached view (eval mode: no dropout)."""
     was = model.training
     model.eval()
@@ -125,7 +160,11 @@ def evaluate_heads(model, tokens: torch.Tensor, sample: torch.Tensor, targets, b
     for s in range(0, tokens.shape[0], batch_size):
         rows = sample[s:s + batch_size].numpy()
         batch = {k: v.to(device) for k, v in targets.batch(rows).items()}
-        out = model.head_losses(tokens[s:s + batch_size].to(device, torch.float32), batch)
+        tok = tokens[s:s + batch_size].to(device, torch.float32)
+        out = model.head_losses(tok, batch, heads)
+        if "species" in batch and model.geometry.species and "geometry" in heads:
+            logits = model.geometry.offsets_and_logits(tok)[1]
+            out["species_acc"] = (logits.argmax(-1) == batch["species"]).float().mean()
         for k, v in out.items():
             sums[k] = sums.get(k, 0.0) + float(v) * len(rows)
         n += len(rows)
@@ -170,18 +209,21 @@ def train_heads(opts: HeadTrainOptions, template=None) -> dict:
     t0 = time.perf_counter()
     caches = {}
     for name, ds, views, aug in (("train", train_ds, opts.views, augment), ("val", val_ds, 1, None)):
-        key = cache_key(init, ds, views, opts.seed, aug)
+        key = cache_key(model, ds, views, opts.seed, aug)
         caches[name] = cached_tokens(run / "feature_cache" / f"{name}.safetensors", key,
                                      lambda ds=ds, views=views: encode_split(model, ds, views, opts.seed,
                                                                              progress=opts.progress, device=device))
-    targets = {"train": load_head_targets(train_ds, opts.progress), "val": load_head_targets(val_ds, opts.progress)}
+    species = list(cfg.geometry.species)
+    targets = {"train": load_head_targets(train_ds, opts.progress, species),
+               "val": load_head_targets(val_ds, opts.progress, species)}
     prep_s = time.perf_counter() - t0
 
-    fur = getattr(model, "fur", None)
-    if fur is not None and fur.mean_prior and ("fur.mean_offsets" in fresh or not bool(fur.mean_offsets.any())):
-        offsets, density = mean_groom(targets["train"])
-        fur.set_mean_prior(offsets.to(device), density.to(device))
-    params = _trainable(model)
+    fresh_priors = {"fur.mean_offsets", "geometry.species_offsets"} & set(fresh)
+    priors = set_priors(model, targets["train"], fresh=False) if not fresh_priors else set_priors(model, targets["train"])
+    unknown = sorted(set(opts.heads) - set(HEADS))
+    if unknown or not opts.heads:
+        raise InputError(f"--heads takes a comma list of {', '.join(HEADS)}; got {', '.join(opts.heads) or 'nothing'}")
+    params = _trainable(model, opts.heads)
     model.train()
     optimizer = torch.optim.AdamW(params, lr=opts.lr, weight_decay=opts.weight_decay)
     plan = StagePlan(ae_steps=0, joint_steps=opts.steps, warmup_steps=opts.warmup_steps)
@@ -190,10 +232,17 @@ def train_heads(opts: HeadTrainOptions, template=None) -> dict:
     order, pos = rng.permutation(tokens.shape[0]), 0
     log = LossLog(run)
     log.truncate(0)
-    best = {"step": 0, **evaluate_heads(model, *caches["val"], targets["val"], 64, device)}
-    log.append({"step": 0, "stage": "heads", "split": "val", "lr": 0.0, **{k: v for k, v in best.items() if k != "step"}})
-    best_dir = run / "checkpoints" / "best"
-    save_checkpoint(best_dir, model, extra={"step": 0, "init": str(init)}, half=half, inference_only=inference_only)
+    # model selection per head on its own val loss: the heads read the same frozen tokens independently, so
+    # the geometry of one step and the fur of another make a consistent model
+    select = {"geometry": "mesh", "fur": "fur", **(opts.select or {})}
+    criteria = {name: select[name] for name in opts.heads if getattr(model, name, None) is not None}
+    vals = evaluate_heads(model, *caches["val"], targets["val"], 64, device, opts.heads)
+    missing = sorted(f"{k}={v}" for k, v in criteria.items() if v not in vals)
+    if missing:
+        raise InputError(f"selection loss {', '.join(missing)} is not a val loss of this model; use one of "
+                         f"{', '.join(sorted(vals))}")
+    log.append({"step": 0, "stage": "heads", "split": "val", "lr": 0.0, **vals})
+    best = {name: {"step": 0, "loss": vals[key], "state": _head_state(model, name)} for name, key in criteria.items()}
     first: dict[str, float] = {}
     sums: dict[str, float] = {}
     since, t_train, t_last = 0, time.perf_counter(), time.perf_counter()
@@ -207,7 +256,7 @@ def train_heads(opts: HeadTrainOptions, template=None) -> dict:
         for g in optimizer.param_groups:
             g["lr"] = lr
         batch = {k: v.to(device) for k, v in targets["train"].batch(sample[pick].numpy()).items()}
-        losses = model.head_losses(tokens[pick].to(device, torch.float32), batch)
+        losses = model.head_losses(tokens[pick].to(device, torch.float32), batch, opts.heads)
         losses["total"].backward()
         gnorm = torch.nn.utils.clip_grad_norm_(params, opts.grad_clip if opts.grad_clip > 0 else float("inf"))
         optimizer.step()
@@ -224,27 +273,31 @@ def train_heads(opts: HeadTrainOptions, template=None) -> dict:
                 first.setdefault(k, v)
             log.append({"step": done, "stage": "heads", "split": "train", "lr": lr, "time_s": round(now - t_last, 4),
                         **row})
-            bar.set_postfix(total=f"{row['total']:.4g}", best_val=f"{best['total']:.4g}")
+            bar.set_postfix(total=f"{row['total']:.4g}")
             sums, since, t_last = {}, 0, now
         if done % opts.val_every == 0 or done == opts.steps:
-            vals = evaluate_heads(model, *caches["val"], targets["val"], 64, device)
+            vals = evaluate_heads(model, *caches["val"], targets["val"], 64, device, opts.heads)
             log.append({"step": done, "stage": "heads", "split": "val", "lr": lr, **vals})
             log.plot()
-            if vals["total"] < best["total"]:
-                best = {"step": done, **vals}
-                save_checkpoint(best_dir, model, extra={"step": done, "init": str(init)}, half=half,
-                                inference_only=inference_only)
+            for name, key in criteria.items():
+                if vals[key] < best[name]["loss"]:
+                    best[name] = {"step": done, "loss": vals[key], "state": _head_state(model, name)}
         bar.update(1)
     bar.close()
     train_s = time.perf_counter() - t_train
+    for name in criteria:
+        getattr(model, name).load_state_dict(best[name]["state"])
+    selected = {name: best[name]["step"] for name in criteria}
+    best_val = evaluate_heads(model, *caches["val"], targets["val"], 64, device, opts.heads)
     final = run / "final"
-    best_dir.rename(final)
+    save_checkpoint(final, model, extra={"selected_steps": selected, "init": str(init), "priors": priors},
+                    half=half, inference_only=inference_only)
     log.plot()
     summary = {"options": {k: (str(v) if isinstance(v, Path) else v) for k, v in dataclasses.asdict(opts).items()},
                "fresh_tensors": fresh, "train_views": int(tokens.shape[0]), "train_samples": len(train_ds), "val_samples": len(val_ds),
                "prep_seconds": round(prep_s, 1), "train_seconds": round(train_s, 1),
-               "steps_per_s": round(opts.steps / max(train_s, 1e-9), 3), "selected_step": best["step"],
-               "best_val": {k: v for k, v in best.items() if k != "step"}, "first_train": first,
+               "steps_per_s": round(opts.steps / max(train_s, 1e-9), 3), "selected_steps": selected,
+               "priors": priors, "best_val": best_val, "first_train": first,
                "last_train": next(({k: v for k, v in r.items() if isinstance(v, float)} for r in reversed(log.rows)
                                    if r.get("split") == "train"), {}),
                "final": str(final)}

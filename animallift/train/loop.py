@@ -191,12 +191,11 @@ def train(opts: TrainOptions, template=None) -> dict:
     except InputError:
         val_ds = None  # no val split: training still runs, without val rows or sheets
     fur = getattr(model, "fur", None)
-    if resume is None and fur is not None and getattr(fur, "mean_prior", False):
-        from animallift.train.heads import mean_groom
+    if resume is None and ((fur is not None and getattr(fur, "mean_prior", False)) or model.geometry.species):
         from animallift.train.feature_cache import load_head_targets
+        from animallift.train.heads import set_priors
 
-        offsets, density = mean_groom(load_head_targets(train_ds, opts.progress and info.is_main))
-        fur.set_mean_prior(offsets.to(device), density.to(device))
+        set_priors(model, load_head_targets(train_ds, opts.progress and info.is_main, list(cfg.geometry.species)))
     uv_mask = torch.from_numpy(np.asarray(template.uv_mask(spec.texture_res), dtype=bool))[None, None].to(device)
     accum, batch = max(1, int(tc.grad_accum)), int(tc.batch_size)
     stream = SampleStream(train_ds, int(tc.seed), augment=True)

@@ -64,13 +64,18 @@ def test_heads_train_and_everything_else_stays_frozen(tmp_path, data, init_ckpt,
     rows = [json.loads(x) for x in (tmp_path / "h" / "losses.jsonl").read_text().splitlines()]
     val = [r for r in rows if r["split"] == "val"]
     assert [r["step"] for r in val] == [0, 10, 20, 30]
-    # model selection on val: the published step has the lowest val loss seen, and it beats the start
-    assert s["best_val"]["total"] == min(r["total"] for r in val) < val[0]["total"]
+    # model selection on val, per head: each head is published at the step of its lowest val loss
+    steps = s["selected_steps"]
+    for head, key in (("geometry", "mesh"), ("fur", "fur")):
+        chosen = next(r for r in val if r["step"] == steps[head])
+        assert chosen[key] == min(r[key] for r in val)
+    assert s["best_val"]["mesh"] == pytest.approx(min(r["mesh"] for r in val), rel=1e-5)
+    assert s["best_val"]["total"] < val[0]["total"]  # the assembled model beats the start
     assert s["train_views"] == 2 * s["train_samples"]
     a, b = _weights(init_ckpt), _weights(final)
     frozen = [k for k in a if not k.startswith(("geometry.", "fur."))]
     assert frozen and all(torch.equal(a[k], b[k]) for k in frozen)
-    if s["selected_step"] > 0:
+    if steps["geometry"] > 0:
         assert any(not torch.equal(a[k], b[k]) for k in a if k.startswith("geometry."))
     from animallift.model import load_checkpoint
 
@@ -92,6 +97,27 @@ def test_token_cache_is_reused_only_under_the_same_key(tmp_path, data, init_ckpt
     (out / "final").rename(tmp_path / "second_final")
     with pytest.raises(AssertionError, match="reused"):
         train_heads(_opts(init_ckpt, data, out, steps=2, views=3), template)  # another view count: rebuilt
+
+
+def test_geometry_only_run_from_a_head_run_reuses_its_cache(tmp_path, data, init_ckpt, template, monkeypatch):
+    first = train_heads(_opts(init_ckpt, data, tmp_path / "a", steps=2), template)
+    (tmp_path / "b" / "feature_cache").mkdir(parents=True)
+    for name in ("train", "val"):
+        (tmp_path / "b" / "feature_cache" / f"{name}.safetensors").write_bytes(
+            (tmp_path / "a" / "feature_cache" / f"{name}.safetensors").read_bytes())
+
+    def no_encoding(*a, **k):
+        raise AssertionError("the same encoder: the cached tokens should have been reused")
+
+    monkeypatch.setattr("animallift.train.heads.encode_split", no_encoding)
+    s = train_heads(_opts(Path(first["final"]), data, tmp_path / "b", steps=6, val_every=3, heads=("geometry",),
+                          select={"geometry": "vert"}), template)
+    assert set(s["selected_steps"]) == {"geometry"} and "fur" not in s["best_val"]
+    a, b = _weights(Path(first["final"])), _weights(Path(s["final"]))
+    assert all(torch.equal(a[k], b[k]) for k in a if k.startswith("fur."))  # the untrained head is kept
+    monkeypatch.undo()
+    with pytest.raises(InputError, match="selection loss"):
+        train_heads(_opts(Path(first["final"]), data, tmp_path / "c", steps=2, select={"geometry": "nope"}), template)
 
 
 def test_token_cache_notices_a_regenerated_image(tmp_path, data, template):
@@ -160,6 +186,28 @@ def test_config_change_rebuilds_heads_and_sets_the_mean_prior(tmp_path, data, in
     bad_path.write_text(yaml.safe_dump(bad))
     with pytest.raises(InputError, match="encoder"):
         train_heads(_opts(init_ckpt, data, tmp_path / "bad", config=bad_path, steps=2), template)
+
+
+def test_species_prior_mixes_species_means_and_learns_the_classifier(tmp_path, data, init_ckpt, template):
+    import json as _json
+
+    from animallift.model import load_checkpoint
+
+    names = sorted({_json.loads(x)["species"] for x in (data / "manifest.jsonl").read_text().splitlines()})
+    cfg = _tiny_cfg()
+    cfg["geometry"]["species"] = names
+    cfg["loss"] = {**cfg.get("loss", {}), "species_weight": 1.0, "lambda_shape": 0.3}
+    path = tmp_path / "species.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    s = train_heads(_opts(init_ckpt, data, tmp_path / "h", config=path, steps=20), template)
+    assert "geometry.species" in s["priors"] and 0.0 <= s["best_val"]["species_acc"] <= 1.0
+    model = load_checkpoint(Path(s["final"]), template)
+    prior = model.geometry.species_offsets
+    assert prior.shape[0] == len(names) and bool(prior.any())
+    with torch.no_grad():
+        enc = model.encode(torch.rand(2, 3, 64, 64))
+        probs = model.predict_species(enc)
+    assert sorted(probs) == names and torch.allclose(sum(probs.values()), torch.ones(2), atol=1e-5)
 
 
 def test_stage_two_sets_the_mean_prior_from_the_training_split(tmp_path, data, template):
