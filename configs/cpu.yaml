@@ -18,14 +18,18 @@ color:
 geometry:
   blocks: 2
   heads: 6
-  hidden: 256              # the last layer maps 256 -> 3N (N = 6,178): a 256-d learned shape basis keeps the
-                           # shipped weights small (the template's own shape space has 18 keys)
+  hidden: 192              # the last layer maps 192 -> 3N (N = 6,178): a 192-d learned shape basis keeps the
+                           # shipped weights under 50 MB (the template's own shape space has 18 keys)
   dropout: 0.1
+  species: [bear, cat, dog, fox, lion, wolf]   # species prior: a classifier mixes the species' mean shapes,
+                                               # the MLP adds the residual (ours)
 fur:
   enabled: true
   grid: 128
   strand_points: 16
   density_scale: 16.0      # procedural grooms: ~16 child strands per guide on average
+  mean_prior: true         # residual on the training set's mean groom (1.5 MB buffer): starts at the mean-groom
+                           # baseline instead of at bald
   channels: [192, 128, 96, 64]   # 8x8 tokens -> 4 x2 stages -> 128^2
   flow_matching: false
 autoencoder:
@@ -44,6 +48,8 @@ flow:
   steps: 50
 loss:
   fur_density_weight: 0.1  # density L1 is in child strands (~16 per guide): keep it on the offsets' scale
+  lambda_shape: 0.3        # proportions term (scale-free vertex L1): size is barely visible in a photo
+  species_weight: 0.2      # cross-entropy of the geometry head's species classifier
 train:
   # the schedule the shipped CPU weights were trained with (MODEL.md); `pipeline train --steps N` rescales
   # ae_steps/joint_steps and warm-up proportionally
