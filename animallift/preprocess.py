@@ -1,9 +1,10 @@
-"""Find the animal in a photo and crop to it: a square crop with margin, resized to the model's input.
+"""Find the animal in a photo and crop to it: the square the model sees (`pipeline run`'s encode stage and
+`pipeline eval --photos` both call :func:`model_input`).
 
-Where the animal is comes from, in order: the image's alpha mask (when it is informative), the user's
-``--bbox x0,y0,x1,y1``, or a saliency map — the class-activation map (CAM, Zhou et al. 2016) of the ImageNet
-EfficientNet-Lite0 classifier the default encoder already carries (``animallift.model.efficientnet``),
-restricted to ImageNet's animal classes (0–397).
+Where the animal is comes from, in order: the user's box (``encode.bbox``), the image's alpha mask (when it is
+informative: not empty, not all opaque), or a saliency map — the class-activation map (CAM, Zhou et al. 2016) of
+the ImageNet EfficientNet-Lite0 classifier the default encoder already carries (``animallift.model.efficientnet``),
+restricted to ImageNet's animal classes (0–397) — or, with ``find_animal`` off, the whole frame.
 """
 from __future__ import annotations
 
@@ -19,11 +20,7 @@ ANIMAL_CLASSES = slice(0, 398)  # ImageNet-1k indices 0..397 are animals (fish �
 
 @dataclass(frozen=True)
 class PreprocessConfig:
-    """How the crop is made (hashed by the stage that calls :func:`preprocess`)."""
-    size: int = 256
-    """output side, pixels (the model's input resolution)."""
-    margin: float = 0.1
-    """extra border on each side, as a fraction of the box's longer side."""
+    """How the class-activation map finds the animal."""
     cam_long_side: int = 512
     """the photo is resized to this long side before the CAM classifier (the net is fully convolutional)."""
     cam_threshold: float = 0.3
@@ -32,26 +29,17 @@ class PreprocessConfig:
     """the CAM sums the maps of the k most likely animal classes, weighted by their probability."""
 
 
-@dataclass(frozen=True)
-class Preprocessed:
-    """The model's input. image: float32 [size,size,3] in [0,1] (sRGB, outside the photo = BACKGROUND);
-    mask: float32 [size,size] or None; box: (x0, y0, x1, y1) the square crop in source pixels (may extend past
-    the photo); method: "mask" | "bbox" | "saliency"."""
-    image: np.ndarray
-    mask: np.ndarray | None
-    box: tuple[float, float, float, float]
-    method: str
-
-
-def parse_bbox(text: str, width: int, height: int) -> tuple[float, float, float, float]:
-    """``"x0,y0,x1,y1"`` (pixels of the upright photo) → a validated box; InputError otherwise."""
-    fix = f"give --bbox x0,y0,x1,y1 in pixels with 0 <= x0 < x1 <= {width} and 0 <= y0 < y1 <= {height}"
+def check_bbox(box, width: int, height: int) -> tuple[float, float, float, float]:
+    """A user crop box (x0, y0, x1, y1), pixels of the upright photo -> floats; InputError when malformed or
+    outside the photo."""
+    fix = (f"set encode.bbox=[x0,y0,x1,y1] in pixels with 0 <= x0 < x1 <= {width} and 0 <= y0 < y1 <= {height} "
+           f"(or null to find the animal)")
     try:
-        x0, y0, x1, y1 = (float(v) for v in text.split(","))
-    except ValueError:
-        raise InputError(f"--bbox {text!r} is not four numbers; {fix}") from None
+        x0, y0, x1, y1 = (float(v) for v in box)
+    except (TypeError, ValueError):
+        raise InputError(f"encode.bbox {box!r} is not four numbers; {fix}") from None
     if not (0 <= x0 < x1 <= width and 0 <= y0 < y1 <= height):
-        raise InputError(f"--bbox {text!r} is outside the {width}x{height} image or empty; {fix}")
+        raise InputError(f"encode.bbox {list(box)!r} is outside the {width}x{height} photo or empty; {fix}")
     return x0, y0, x1, y1
 
 
@@ -114,44 +102,6 @@ def saliency_box(rgb: np.ndarray, config: PreprocessConfig = PreprocessConfig())
     return float(cols.min() * sx), float(rows.min() * sy), float((cols.max() + 1) * sx), float((rows.max() + 1) * sy)
 
 
-def square_crop(array: np.ndarray, box: tuple[float, float, float, float], size: int, margin: float,
-                fill: float) -> tuple[np.ndarray, tuple[float, float, float, float]]:
-    """Crop the square around ``box`` (+ margin) out of ``array`` [H,W,...], padding with ``fill``, resize to size²."""
-    from skimage.transform import resize
-
-    x0, y0, x1, y1 = box
-    side = max(x1 - x0, y1 - y0) * (1.0 + 2.0 * margin)
-    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-    sq = (cx - side / 2, cy - side / 2, cx + side / 2, cy + side / 2)
-    ix0, iy0 = int(np.floor(sq[0])), int(np.floor(sq[1]))
-    n = max(int(np.ceil(side)), 1)
-    h, w = array.shape[:2]
-    pad = [(max(0, -iy0), max(0, iy0 + n - h)), (max(0, -ix0), max(0, ix0 + n - w))] + [(0, 0)] * (array.ndim - 2)
-    padded = np.pad(array, pad, mode="constant", constant_values=fill)
-    window = padded[iy0 + pad[0][0]: iy0 + pad[0][0] + n, ix0 + pad[1][0]: ix0 + pad[1][0] + n]
-    out = resize(window, (size, size) + array.shape[2:], order=1, anti_aliasing=n > size, preserve_range=True)
-    return out.astype(np.float32), sq
-
-
-def preprocess(image: LoadedImage, *, bbox: str | tuple | None = None,
-               config: PreprocessConfig = PreprocessConfig()) -> Preprocessed:
-    """Crop ``image`` to the animal (mask → ``bbox`` → saliency) and resize to ``config.size``²."""
-    h, w = image.rgb.shape[:2]
-    box, method = mask_box(image.mask), "mask"
-    if box is None and bbox is not None:
-        box = parse_bbox(bbox, w, h) if isinstance(bbox, str) else parse_bbox(",".join(map(str, bbox)), w, h)
-        method = "bbox"
-    if box is None:
-        box, method = saliency_box(image.rgb, config), "saliency"
-    rgb, square = square_crop(image.rgb, box, config.size, config.margin, BACKGROUND)
-    mask = None
-    if image.mask is not None:
-        mask, _ = square_crop(image.mask, box, config.size, config.margin, 0.0)
-    return Preprocessed(image=np.clip(rgb, 0.0, 1.0), mask=mask, box=square, method=method)
-
-
-# The crop `pipeline run` feeds the model (the encode stage), also used by `pipeline eval --photos` so the
-# reference-free metrics see exactly the product's input.
 PIPELINE_CAM_THRESHOLD = 0.1
 """CAMs peak on the head: a low threshold keeps the body in the crop (training renders show whole animals)."""
 
@@ -159,14 +109,15 @@ PIPELINE_CAM_THRESHOLD = 0.1
 def crop_box(image: LoadedImage, bbox: tuple[float, float, float, float] | None = None, margin: float = 0.08,
              find_animal: bool = True) -> tuple[int, int, int, int]:
     """Square crop box (x0, y0, x1, y1) in pixels of the upright photo, may extend past it: around ``bbox``
-    when given, else the alpha mask's bounding box, else the CAM component of the animal (``find_animal``),
-    else the whole frame; ``margin`` of the longer side is added on each side."""
+    when given (validated), else the alpha mask's bounding box (an all-opaque alpha says nothing), else the CAM
+    component of the animal (``find_animal``), else the whole frame; ``margin`` of the longer side is added on
+    each side."""
     h, w = image.rgb.shape[:2]
+    from_mask = mask_box(image.mask)
     if bbox is not None:
-        x0, y0, x1, y1 = bbox
-    elif image.mask is not None and (image.mask > 0.5).any():
-        ys, xs = np.nonzero(image.mask > 0.5)
-        x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
+        x0, y0, x1, y1 = check_bbox(bbox, w, h)
+    elif from_mask is not None:
+        x0, y0, x1, y1 = from_mask
     elif find_animal:
         x0, y0, x1, y1 = saliency_box(image.rgb, PreprocessConfig(cam_threshold=PIPELINE_CAM_THRESHOLD))
     else:

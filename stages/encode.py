@@ -18,7 +18,7 @@ from animallift.stages._model import CODE, ModelParams, load_model, model_id, pa
 @dataclass(frozen=True)
 class EncodeParams(ModelParams):
     bbox: tuple[float, float, float, float] | None = param(None, "crop box x0, y0, x1, y1 in pixels of the "
-                                                                 "upright photo; null: alpha bbox or full frame")
+                                                                 "upright photo; null: the alpha mask, else find_animal")
     margin: float = param(0.08, "extra border around the crop box, as a fraction of its longer side")
     find_animal: bool = param(True, "without bbox or alpha: crop to the ImageNet classifier's class-activation "
                                     "map of the animal (false: use the full frame)")

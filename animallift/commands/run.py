@@ -61,8 +61,10 @@ def main(args) -> int:
             if rec.error:
                 print(rec.error.rstrip(), file=sys.stderr)
     if failed:
-        print("resume with: " + resume_command(args, [r.image for r in failed]), file=sys.stderr)
-        return 1
+        user_only = all(rec.user_error for res in failed for rec in res.failed)
+        label = "fix the input named above, then rerun: " if user_only else "resume with: "
+        print(label + resume_command(args, [r.image for r in failed]), file=sys.stderr)
+        return 2 if user_only else 1
     return 0
 
 

@@ -17,6 +17,7 @@ from typing import Any, Callable
 from dask._task_spec import Task, TaskRef
 
 from animallift.engine.errors import CorruptEntryError
+from animallift.errors import InputError
 from animallift.engine.plan import ImagePlan
 from animallift.engine.spec import PipelineSpec
 from animallift.engine.stage import IMAGE, ImageInput, StageContext, StageDecl
@@ -33,6 +34,7 @@ class StageRecord:
     key: str
     reason: str = ""
     error: str = ""
+    user_error: bool = False  # the stage refused its input (InputError): one line, no traceback, exit code 2
     outputs: dict[str, str] = field(default_factory=dict)  # published label -> absolute path in the store
     asset_dir: str = ""
 
@@ -116,6 +118,9 @@ def run_node(job: NodeJob, *upstream: Output) -> Output:
         return Output(value, rec)
     except CorruptEntryError as exc:
         return Output(None, StageRecord(job.stage, "corrupt", time.perf_counter() - t0, job.key, exc.reason))
+    except InputError as exc:  # bad input or parameter: the message names the problem and the fix
+        return Output(None, StageRecord(job.stage, "failed", time.perf_counter() - t0, job.key, str(exc),
+                                        user_error=True))
     except Exception as exc:  # a stage failure is data: report it, let other images go on
         err = f"{type(exc).__name__}: {exc}"
         return Output(None, StageRecord(job.stage, "failed", time.perf_counter() - t0, job.key, err,

@@ -14,6 +14,7 @@ import numpy as np
 from animallift.engine.codecs import DirectoryArtifact
 from animallift.engine.params import param
 from animallift.engine.stage import ImageInput, Registry, declare
+from animallift.errors import InputError
 
 MOD = (__name__,)
 
@@ -37,6 +38,8 @@ def encode(p: EncodeP, *, image: ImageInput):
     data = np.frombuffer(open(image.path, "rb").read(), np.uint8)
     if data[:4].tobytes() == b"FAIL":
         raise ValueError("toy encoder cannot read this image")
+    if data[:4].tobytes() == b"BADI":
+        raise InputError("toy image is marked bad; give another image")
     hist = np.bincount(data, minlength=256).astype(np.float32)
     feat = hist.reshape(p.dim, -1).sum(1) * p.scale / max(1, data.size)
     if p.weights:

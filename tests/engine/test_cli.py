@@ -71,6 +71,16 @@ def test_failure_prints_resume_command(capsys, env):
     assert "--force" not in err.split("resume with:")[1]
 
 
+def test_stage_input_error_is_one_line_exit_2(capsys, env):
+    bad = env["tmp"] / "bad.bin"
+    bad.write_bytes(b"BADI" + bytes(64))
+    rc = cli.main(["run", str(bad), "-o", env["out"], "--scheduler", "sync", *env["base"]])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert f"error: {bad}: stage encode failed: toy image is marked bad; give another image" in err
+    assert "Traceback" not in err and not (Path(env["out"]) / "bad").exists()
+
+
 def test_bad_spec_is_one_line_exit_2(capsys, env):
     assert cli.main(["run", env["image"], *env["base"], "--set", "texture_flow.cfg_scale=high"]) == 2
     assert capsys.readouterr().err.strip() == \
