@@ -2,7 +2,8 @@
 
 Domain code: :func:`animallift.usd.asset.write_asset` (SkelRoot, Skeleton, skinned Body, Fur curves,
 UsdPreviewSurface) and :func:`animallift.synth.render.render.render_turntable` for the 6 preview views, shown
-beside the preprocessed input photo.
+beside the preprocessed input photo. With a species prior in the model, the predicted species goes into the
+SkelRoot's customData (``animallift:species``, ``animallift:species_probabilities``) and ``asset.json``.
 """
 from __future__ import annotations
 
@@ -54,19 +55,34 @@ def _preview(photo_chw: np.ndarray, vertices, template, texture: np.ndarray, str
     return np.clip(np.rint(sheet * 255.0), 0, 255).astype(np.uint8)
 
 
+def _species_info(geometry) -> dict:
+    """{"species": name, "species_probabilities": {name: p}} of the geometry head's species prior, or {}."""
+    from animallift.canon.morphology import SPECIES
+
+    if "species_probs" not in geometry:
+        return {}
+    probs = {s: round(float(v), 4) for s, v in zip(SPECIES, geometry["species_probs"])}
+    return {"species": max(probs, key=probs.get), "species_probabilities": probs}
+
+
 def usd_export(p: UsdParams, *, encode, geometry, ae_decode, strand_rebuild, ctx) -> DirectoryArtifact:
+    from animallift.atomic import atomic_write_json
     from animallift.canon.template import load_template
     from animallift.imaging import write_png
     from animallift.usd.asset import write_asset
 
     t = load_template()
     strands = _strands(strand_rebuild)
+    info = _species_info(geometry)
     asset = write_asset(ctx.scratch / f"{p.name}.{p.format}", vertices=geometry["vertices"], faces=t.faces,
                         uv=t.uv, uv_faces=t.uv_faces, joints=geometry["joints"], skin_indices=t.skin_indices,
                         skin_weights=t.skin_weights, texture=ae_decode, strands=strands,
                         root_skin=(strand_rebuild["skin_indices"], strand_rebuild["skin_weights"]),
-                        up_axis=p.up_axis)
+                        up_axis=p.up_axis, custom_data=info)
     outputs = {"usd": asset.path.relative_to(ctx.scratch).as_posix()}
+    if info:
+        atomic_write_json(ctx.scratch / "asset.json", info)
+        outputs["metadata"] = "asset.json"
     if asset.texture is not None:
         outputs["texture"] = asset.texture.relative_to(ctx.scratch).as_posix()
     if p.preview:
@@ -79,5 +95,6 @@ def usd_export(p: UsdParams, *, encode, geometry, ae_decode, strand_rebuild, ctx
 DECLARATION = declare(stage="usd_export", implementation="usd_skel_export", version="1",
                       inputs=("encode", "geometry", "ae_decode", "strand_rebuild"), params=UsdParams,
                       codec="directory", code=("animallift.stages.usd_export", "animallift.usd", "animallift.canon",
-                                               "animallift.synth.render", "animallift.imaging"),
+                                               "animallift.synth.render", "animallift.imaging",
+                                               "animallift.atomic"),
                       fn=usd_export)

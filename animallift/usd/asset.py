@@ -71,7 +71,7 @@ def write_asset(path: str | Path, *, vertices: np.ndarray, faces: np.ndarray, uv
                 parents: Sequence[int] = PARENTS, joint_names: Sequence[str] = JOINT_NAMES,
                 strands: Strands | None = None, root_skin: tuple[np.ndarray, np.ndarray] | None = None,
                 pose: np.ndarray | None = None, trans: np.ndarray | None = None, fps: float = 24.0,
-                up_axis: str = "Y") -> WrittenAsset:
+                up_axis: str = "Y", custom_data: dict | None = None) -> WrittenAsset:
     """Write a rigged, textured, furred animal to ``path`` (.usdc default, .usda, .usdz by suffix).
 
     vertices float [N,3], normals float [N,3] (computed when None), joints float [J,3]: canonical frame, metres,
@@ -80,6 +80,8 @@ def write_asset(path: str | Path, *, vertices: np.ndarray, faces: np.ndarray, uv
     strands: guide strands in the rest pose (roots on the mesh); root_skin (indices [M,K], weights [M,K])
     skins them rigidly per strand (usually :func:`animallift.fur.strand_rebuild.root_skin_weights`).
     pose float [T,J,3] (or [J,3]) axis-angle + trans [T,3]: an optional SkelAnimation (frames 1..T at ``fps``).
+    custom_data: {key: str | float | {str: float}} written as ``animallift:<key>`` customData on the SkelRoot
+    (e.g. the predicted species), where DCC users see it in the prim's metadata.
     """
     path = _resolve_path(path)
     fmt = path.suffix.lower()
@@ -92,6 +94,8 @@ def write_asset(path: str | Path, *, vertices: np.ndarray, faces: np.ndarray, uv
         stage = Usd.Stage.CreateInMemory()
         root = define_skel_root(stage, ROOT, up_axis=up_axis)
         stage.GetRootLayer().documentation = "AnimalLift asset: rigged, textured, furred quadruped"
+        for key, value in sorted((custom_data or {}).items()):
+            root.GetPrim().SetCustomDataByKey(f"animallift:{key}", value)
 
         joints = np.asarray(joints, dtype=np.float64)
         skel = write_skeleton(stage, f"{ROOT}/Skel", joints_usd=points_to_usd(joints, up_axis),

@@ -76,3 +76,28 @@ def test_real_pipeline_tiny_model(real_run):
     third = real_run(["texture_flow.cfg_scale=2.0"])
     assert [n for n, r in third.records.items() if r.status == "computed"] == \
         ["texture_flow", "ae_decode", "usd_export"]
+
+
+def test_species_reaches_usd_and_asset_json(real_run, tmp_path):
+    """A model with a species prior: the geometry stage's probabilities land in the USD and asset.json."""
+    import json
+
+    import yaml
+    from pxr import Usd
+
+    from animallift.canon.morphology import SPECIES
+
+    cfg = yaml.safe_load((ROOT / "configs" / "tiny.yaml").read_text())
+    cfg["geometry"]["species"] = ["cat", "dog", "wolf"]
+    path = tmp_path / "tiny_species.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    res = real_run([f"{s}.config={path}" for s in ("encode", "geometry", "fur", "texture_flow", "ae_decode")])
+    assert not res.failed, [(r.name, r.reason, r.error) for r in res.failed]
+    info = json.loads(Path(res.outputs["metadata"]).read_text())
+    probs = info["species_probabilities"]
+    assert set(probs) == set(SPECIES) and abs(sum(probs.values()) - 1.0) < 1e-3
+    assert probs["bear"] == probs["fox"] == probs["lion"] == 0.0 and info["species"] in ("cat", "dog", "wolf")
+    stage = Usd.Stage.Open(res.outputs["usd"])
+    root = stage.GetDefaultPrim()
+    assert root.GetCustomDataByKey("animallift:species") == info["species"]
+    assert root.GetCustomDataByKey("animallift:species_probabilities")["cat"] == pytest.approx(probs["cat"], abs=1e-4)
