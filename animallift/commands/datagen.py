@@ -21,8 +21,24 @@ def register(sub) -> None:
     p.add_argument("--texture-res", type=int, default=512, help="UV texture size (default 512)")
     p.add_argument("--fur-res", type=int, default=128, help="UV fur map size (default 128)")
     p.add_argument("--strand-points", type=int, default=16, help="points per guide strand (default 16)")
+    p.add_argument("--only", action="append", default=[], metavar="SPLIT[:COUNT]",
+                   help="make only the samples of this split among ids 0..N-1 (the first COUNT of them); "
+                        "repeatable, e.g. --only test --only train:600 to evaluate without the full build")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
+
+
+def parse_only(values: list[str]) -> dict[str, int | None] | None:
+    """["test", "train:600"] -> {"test": None, "train": 600}; None when empty."""
+    from animallift.errors import InputError
+
+    out: dict[str, int | None] = {}
+    for v in values:
+        name, _, count = v.partition(":")
+        if not name or (count and not count.isdigit()):
+            raise InputError(f"--only {v!r} is not SPLIT or SPLIT:COUNT; e.g. --only test or --only train:600")
+        out[name] = int(count) if count else None
+    return out or None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -41,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     resume = "pipeline " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if len(sys.argv) > 1 else "the same command"
     try:
         report = run_datagen(args.out, args.n, cfg, workers=args.workers, scheduler=args.scheduler,
-                             progress=not args.no_progress)
+                             progress=not args.no_progress, only=parse_only(args.only))
     except DatagenError:
         print(f"resume with: {resume}", file=sys.stderr)
         raise

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -65,6 +65,14 @@ def sample_streams(seed: int) -> dict[str, np.random.Generator]:
     """Independent named generators for one sample (fixed order: adding a stream at the end keeps the others)."""
     children = np.random.SeedSequence(int(seed)).spawn(len(_STREAMS))
     return {name: np.random.default_rng(c) for name, c in zip(_STREAMS, children)}
+
+
+def sample_identity(seed: int, table: Mapping[str, Sequence[str]]) -> tuple[str, str]:
+    """(species, breed) of the sample with this seed: the first draws of its "identity" stream. Cheap, so a
+    build can pick the samples of some splits (``run_datagen(only=...)``) without making the others."""
+    rng = sample_streams(seed)["identity"]
+    species = sorted(table)[int(rng.integers(len(table)))]
+    return species, table[species][int(rng.integers(len(table[species])))]
 
 
 def _int_seed(rng: np.random.Generator) -> int:
@@ -170,9 +178,7 @@ def build_sample(index: int, seed: int, cfg: DatagenConfig, splits: Mapping[str,
     """Generate one sample in memory: {"meta": dict, "files": {name: bytes-producing payload}}."""
     t = parts.template()
     rng = sample_streams(seed)
-    table = parts.breeds()
-    species = sorted(table)[int(rng["identity"].integers(len(table)))]
-    breed = table[species][int(rng["identity"].integers(len(table[species])))]
+    species, breed = sample_identity(seed, parts.breeds())
 
     shape = parts.sample_shape(species, rng["shape"], breed=breed)
     rest_v = np.asarray(shape.vertices, dtype=np.float32)

@@ -19,7 +19,8 @@ from pathlib import Path
 
 from animallift.errors import AnimalLiftError, InputError
 from animallift.synth import datagen_io as io
-from animallift.synth.datagen import DatagenConfig, Parts, default_parts, make_sample, sample_seed
+from animallift.synth.datagen import (DatagenConfig, Parts, default_parts, make_sample, sample_identity,
+                                      sample_seed)
 from animallift.synth.datagen_sheet import write_contact_sheet
 
 
@@ -123,9 +124,27 @@ def _run_dask(todo, cfg, out, split_map, parts, bar, report, workers, scheduler,
             cluster.close()
 
 
+def select_splits(n: int, seed: int, table, split_map: dict[str, str], only: dict[str, int | None]) -> list[int]:
+    """Indices in 0..n-1 of the samples whose split is in ``only``, at most ``only[split]`` of each (None: all),
+    lowest indices first: the same samples a full build would hold, found without making the others."""
+    unknown = sorted(set(only) - set(split_map.values()))
+    if unknown:
+        raise InputError(f"--only {', '.join(unknown)}: no such split; use {', '.join(sorted(set(split_map.values())))}")
+    left = dict(only)
+    picked = []
+    for i in range(n):
+        split = split_map[sample_identity(sample_seed(seed, i), table)[1]]
+        if split in left and (left[split] is None or left[split] > 0):
+            picked.append(i)
+            if left[split] is not None:
+                left[split] -= 1
+    return picked
+
+
 def run_datagen(out_dir, n: int, cfg: DatagenConfig = DatagenConfig(), workers: int | None = None,
                 scheduler: str | None = None, progress: bool = True, parts: Parts | None = None,
-                processes: bool = True, sheet_count: int = 12) -> DatagenReport:
+                processes: bool = True, sheet_count: int = 12,
+                only: dict[str, int | None] | None = None) -> DatagenReport:
     """Build (or resume) a dataset of ``n`` samples in ``out_dir`` (layout: docs/contracts.md §2).
 
     ``workers``: LocalCluster worker processes (default: CPU count); 0 = in this process, no dask.
@@ -135,6 +154,9 @@ def run_datagen(out_dir, n: int, cfg: DatagenConfig = DatagenConfig(), workers: 
 
     distributed *spawns* worker processes, which re-import the calling script: call this from under
     ``if __name__ == "__main__":`` (the ``pipeline`` console script already is).
+    ``only``: {split: max count or None} builds just those samples of ids 0..n-1 (e.g. the test split and 600
+    training samples for `pipeline eval`); they are byte-identical to the same ids of a full build, which can
+    later fill in the rest.
     """
     if n < 0:
         raise InputError(f"--n must be >= 0, got {n}")
@@ -146,14 +168,16 @@ def run_datagen(out_dir, n: int, cfg: DatagenConfig = DatagenConfig(), workers: 
     lock = io.acquire_lock(out)
     t0 = time.perf_counter()
     try:
-        split_map = _prepare(out, cfg, parts or default_parts())
+        resolved = parts or default_parts()
+        split_map = _prepare(out, cfg, resolved)
+        wanted = list(range(n)) if only is None else select_splits(n, cfg.seed, resolved.breeds(), split_map, only)
         samples = out / "samples"
         samples.mkdir(exist_ok=True)
         cleaned = io.clean_partial(samples)
         done = io.finished_ids(samples)
-        todo = [i for i in range(n) if io.sample_id(i) not in done]
-        report = DatagenReport(str(out), n, skipped=n - len(todo), made=0, cleaned=cleaned)
-        with _progress(n, n - len(todo), progress) as bar:
+        todo = [i for i in wanted if io.sample_id(i) not in done]
+        report = DatagenReport(str(out), len(wanted), skipped=len(wanted) - len(todo), made=0, cleaned=cleaned)
+        with _progress(len(wanted), len(wanted) - len(todo), progress) as bar:
             if not todo:
                 pass
             elif workers == 0 and not scheduler:

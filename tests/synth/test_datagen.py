@@ -249,6 +249,30 @@ def test_breed_split_is_disjoint_and_deterministic():
     assert sizes == [32, 4, 4]
 
 
+def test_only_some_splits_gives_the_same_samples_as_a_full_build(tmp_path):
+    full, part = tmp_path / "full", tmp_path / "part"
+    run_datagen(full, 12, CFG, workers=0, parts=fake_parts(), progress=False)
+    rep = run_datagen(part, 12, CFG, workers=0, parts=fake_parts(), progress=False, only={"test": None, "train": 2})
+    rows = {r["id"]: r["split"] for r in map(json.loads, (full / "manifest.jsonl").read_text().splitlines())}
+    want = [i for i in rows if rows[i] == "test"] + [i for i in rows if rows[i] == "train"][:2]
+    assert "test" in rows.values()
+    assert sorted(io.finished_ids(part / "samples")) == sorted(want) and rep.made == len(want) < 12
+    a, b = _digests(full / "samples"), _digests(part / "samples")
+    assert all(a[k] == v for k, v in b.items())                          # byte-identical samples
+    rep = run_datagen(part, 12, CFG, workers=0, parts=fake_parts(), progress=False)  # the full build fills in
+    assert rep.skipped == len(want) and _digests(full / "samples") == _digests(part / "samples")
+    with pytest.raises(InputError, match="no such split"):
+        run_datagen(part, 12, CFG, workers=0, parts=fake_parts(), progress=False, only={"tst": None})
+
+
+def test_only_flag_parsing():
+    from animallift.commands.datagen import parse_only
+
+    assert parse_only([]) is None and parse_only(["test", "train:600"]) == {"test": None, "train": 600}
+    with pytest.raises(InputError, match="SPLIT:COUNT"):
+        parse_only(["train:many"])
+
+
 def test_quantize_offsets_round_trip():
     rng = np.random.default_rng(0)
     off = rng.normal(0, [0.01, 0.002, 0.03], (5, 5, 7, 3)).astype(np.float32)
