@@ -113,10 +113,9 @@ def crop_box(image: LoadedImage, bbox: tuple[float, float, float, float] | None 
     component of the animal (``find_animal``), else the whole frame; ``margin`` of the longer side is added on
     each side."""
     h, w = image.rgb.shape[:2]
-    from_mask = mask_box(image.mask)
     if bbox is not None:
         x0, y0, x1, y1 = check_bbox(bbox, w, h)
-    elif from_mask is not None:
+    elif (from_mask := mask_box(image.mask)) is not None:
         x0, y0, x1, y1 = from_mask
     elif find_animal:
         x0, y0, x1, y1 = saliency_box(image.rgb, PreprocessConfig(cam_threshold=PIPELINE_CAM_THRESHOLD))

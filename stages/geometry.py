@@ -36,5 +36,6 @@ def geometry(p: GeometryParams, *, encode) -> dict[str, np.ndarray]:
 
 
 DECLARATION = declare(stage="geometry", implementation="model_geometry", version="1", inputs=("encode",),
-                      params=GeometryParams, codec="npz", code=("animallift.stages.geometry", "animallift.canon.morphology", *CODE),
+                      params=GeometryParams, codec="npz",
+                      code=("animallift.stages.geometry", "animallift.canon.morphology", *CODE),
                       fn=geometry, files=package_weight_files)

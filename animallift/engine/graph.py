@@ -17,11 +17,11 @@ from typing import Any, Callable
 from dask._task_spec import Task, TaskRef
 
 from animallift.engine.errors import CorruptEntryError
-from animallift.errors import InputError
 from animallift.engine.plan import ImagePlan
 from animallift.engine.spec import PipelineSpec
 from animallift.engine.stage import IMAGE, ImageInput, StageContext, StageDecl
 from animallift.engine.store import Store, library_versions
+from animallift.errors import InputError
 
 
 @dataclass
