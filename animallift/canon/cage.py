@@ -45,6 +45,27 @@ class CageParams:
     limb_thickness: float = 1.0
     tail_length: float = 1.0
     tail_thickness: float = 1.0
+    # --- anatomy keys (issue 14); their defaults leave the mean cage exactly where it was
+    skull_width: float = 1.0
+    """Head breadth of the cranium rings alone (cephalic index without changing the head's length)."""
+    skull_length: float = 1.0
+    """Spacing of the cranium rings along the head axis (a short, round skull without a smaller muzzle)."""
+    forehead: float = 0.0
+    """Domed forehead / deep stop: raises the top of the cranium and the stop (cats, pugs); negative flattens."""
+    mane: float = 0.0
+    """Bulk around neck, throat and back of the skull (a lion's mane, a ruff)."""
+    shoulder_mass: float = 0.0
+    """Muscle over the shoulder blades and upper forelegs (a bear's hump, a lion's forehand)."""
+    haunch_mass: float = 0.0
+    """Muscle over hips and thighs."""
+    waist: float = 0.0
+    """Narrower, tucked-up loin (cats, sighthounds)."""
+    leg_taper: float = 0.0
+    """Thick upper legs, slim lower legs and visible joints; 0 keeps the mean's gentle taper."""
+    paw_size: float = 1.0
+    """Paw breadth and length."""
+    plantigrade: float = 0.0
+    """Heels towards the ground and long feet (bears); 0 = digitigrade (dogs, cats)."""
 
 
 @dataclass
@@ -167,10 +188,28 @@ def _body_rings(p: CageParams) -> np.ndarray:
     body[8:11, :2] = base + (body[8:11, :2] - base) * p.neck_length
     body[11:, :2] += body[10, :2] - neck_end_old
     body[8:11, 2:] *= p.neck_thickness
+    # mane / ruff: neck, throat and the back of the skull get bulk; the shoulders a little
+    body[7:12, 2:] *= (1.0 + p.mane * np.array([0.08, 0.30, 0.36, 0.34, 0.16]))[:, None]
+    # muscle masses: shoulders (withers hump) and haunches; the waist between them
+    body[6:8, 2] *= 1.0 + p.shoulder_mass * np.array([0.06, 0.12])
+    body[6:9, 3] *= 1.0 + p.shoulder_mass * np.array([0.06, 0.16, 0.08])
+    body[1:3, 2] *= 1.0 + p.haunch_mass * np.array([0.08, 0.12])
+    body[1:3, 3] *= 1.0 + p.haunch_mass * np.array([0.06, 0.08])
+    body[3:5, 2] *= 1.0 - p.waist * np.array([0.14, 0.07])
+    body[3:5, 4] *= 1.0 - p.waist * np.array([0.16, 0.08])
     # head size: scale skull + muzzle about the skull centre
     hc = body[12, :2].copy()
     body[11:, :2] = hc + (body[11:, :2] - hc) * p.head_size
     body[11:, 2:] *= p.head_size
+    # cranium length: rings 11 and 13 move along the head about ring 12; the face in front rides along
+    c12 = body[12, :2].copy()
+    old13 = body[13, :2].copy()
+    body[11, :2] = c12 + (body[11, :2] - c12) * p.skull_length
+    body[13, :2] = c12 + (body[13, :2] - c12) * p.skull_length
+    body[14:, :2] += body[13, :2] - old13
+    # cranium breadth and dome (the muzzle keeps its own width and height)
+    body[11:15, 2] *= p.skull_width ** np.array([0.7, 1.0, 0.85, 0.35])
+    body[11:15, 3] *= 1.0 + p.forehead * np.array([0.05, 0.16, 0.26, 0.08])
     # muzzle: the face in front of the skull (stop, muzzle, nose) scales in length; muzzle rings in width/height
     skull = body[12, :2].copy()
     body[13:, :2] = skull + (body[13:, :2] - skull) * p.muzzle_length ** np.array([[0.5], [1.0], [1.0], [1.0]])
@@ -279,6 +318,35 @@ def _ring_around(centre: np.ndarray, corners: np.ndarray, face_centre: np.ndarra
     return centre + s0[:, None] * half[0] * a0 + s1[:, None] * half[1] * a1
 
 
+# per leg ring (attach → sole): how leg_taper scales its radii (upper leg thicker, shank and pastern slimmer)
+_TAPER = {True: np.array([0.30, 0.12, -0.18, -0.28, -0.22, 0.0, 0.0]),
+          False: np.array([0.30, 0.20, -0.08, -0.28, -0.28, 0.0, 0.0])}
+
+
+def _leg_table(table: np.ndarray, p: CageParams, front: bool) -> np.ndarray:
+    """A leg's ring table (dx, dy, z, ax, ay per ring) with the anatomy keys applied; the mean is unchanged."""
+    t = table.copy()
+    t[:, 3:] *= (1.0 + p.leg_taper * _TAPER[front])[:, None]
+    mass = p.shoulder_mass if front else p.haunch_mass
+    t[:2, 3:] *= (1.0 + mass * np.array([0.22, 0.10]))[:, None]
+    # paws: the last two rings (toes, sole) scale in breadth and reach forward/back from the pastern ring
+    t[5:, 3:] *= p.paw_size
+    t[4, 3:] *= p.paw_size ** 0.5
+    t[5:, 0] = t[4, 0] + (t[5:, 0] - t[4, 0]) * p.paw_size
+    # plantigrade: the hock (hind) / carpus (front) comes down towards the ground, the foot lengthens forward
+    pl = p.plantigrade
+    if front:
+        t[4, 2] += pl * (0.040 - t[4, 2])
+        t[5:, 0] += pl * 0.020
+    else:
+        t[3, 2] += pl * (0.070 - t[3, 2])
+        t[4, 2] += pl * (0.036 - t[4, 2])
+        t[3:5, 0] += pl * np.array([-0.010, -0.030])
+        t[5:, 0] += pl * 0.030
+        t[4:, 3] *= 1.0 + 0.25 * pl
+    return t
+
+
 def build_cage(params: CageParams | None = None) -> Cage:
     """Build the cage for ``params`` (default: the mean). Connectivity is identical for every parameter set."""
     p = params or CageParams()
@@ -339,6 +407,8 @@ def build_cage(params: CageParams | None = None) -> Cage:
         V = np.concatenate(bld.verts)
         fc = V[q].mean(axis=0)
         pts = []
+        if kind == "leg":
+            table = _leg_table(table, p, front=name.startswith("f"))
         for row in table:
             if kind == "leg":
                 dx, dy, z, ax, ay = row

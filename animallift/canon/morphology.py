@@ -1,131 +1,371 @@
-"""Morphology presets (species → breeds) in the shape space, mixing, and a seeded sampler.
+"""Breed morphology → shape-key coefficients, presets, and seeded samplers (fixed and continuous breeds).
 
-A preset is a sparse dict of shape-key coefficients (units: see animallift.canon.shape_space.KEY_UNITS; ``size``
-scales the whole animal by 1 + β). Presets were sculpted by eye against side/front reference proportions.
+The breed table (``breeds.yaml``, loaded by :mod:`animallift.canon.breeds`) gives real-unit figures; this module
+maps them onto the template's linear shape space:
+
+* **categorical** figures (ear type, tail carriage, build, coat length) and a per-species base set keys that no
+  figure measures (neck carriage, belly line, ear pointiness ...);
+* **continuous** figures are matched by solving for nine keys — ``size`` (shoulder height) and body_length,
+  limb_length, head_size, muzzle_length, ear_size, tail_length, body_girth, skull_length (a long cranium
+  gives a short-faced head its length without inflating it) — so that the shape's
+  *measured* morphometrics (:mod:`animallift.canon.measure`) equal the table's: damped Gauss–Newton in log space
+  on the scale-free ratios, with a per-species Jacobian (finite differences), keys clipped to a valid range.
+
+Coefficient units: ``animallift.canon.shape_space.KEY_UNITS``; ``size`` scales the whole animal by 1 + β.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from typing import Iterator, Mapping
 
 import numpy as np
 
-from animallift.canon.shape_space import SHAPE_KEY_NAMES
+from animallift.canon.breeds import NUMERIC_FIELDS, Breed, Morphology, breeds_of, get_breed, load_breeds
+from animallift.canon.shape_space import KEY_UNITS, SHAPE_KEY_NAMES
 
 SPECIES: tuple[str, ...] = ("dog", "cat", "fox", "wolf", "bear", "lion")
+_K = {n: i for i, n in enumerate(SHAPE_KEY_NAMES)}
 
-_DOG = {"ear_droop": 1.6, "ear_size": 0.4, "tail_thickness": 0.3}
-_CAT = {"size": -0.52, "neck_raise": -0.5, "muzzle_length": -2.3, "muzzle_width": 0.2, "head_size": 1.1, "ear_pointiness": 0.6,
-        "ear_size": 0.5, "limb_length": -0.2, "limb_thickness": -0.5, "body_girth": -0.5, "chest_depth": -0.6,
-        "chest_width": -0.3, "belly_depth": 0.2, "neck_length": -1.5, "neck_thickness": 0.3, "tail_length": 0.9,
-        "tail_thickness": -0.4}
-_FOX = {"size": -0.33, "neck_raise": -0.3, "muzzle_length": 0.9, "muzzle_width": -0.7, "ear_size": 1.4, "ear_pointiness": 0.8,
-        "limb_length": -0.5, "limb_thickness": -0.8, "body_girth": -0.6, "chest_depth": -0.3, "tail_length": 0.3,
-        "tail_thickness": 1.6, "neck_length": -0.6}
-_WOLF = {"size": 0.2, "neck_raise": -0.4, "ear_pointiness": 0.5, "ear_size": 0.4, "limb_length": 0.4, "chest_depth": 0.6,
-         "body_girth": -0.2, "belly_depth": -0.9, "muzzle_length": 0.5, "tail_thickness": 1.4, "tail_length": -0.3,
-         "head_size": 0.3, "neck_thickness": 0.4}
-_BEAR = {"size": 0.95, "neck_raise": -1.3, "muzzle_length": -0.5, "muzzle_width": 0.6, "head_size": 0.4, "ear_size": -1.9,
-         "ear_pointiness": -1.0, "limb_length": -0.9, "limb_thickness": 2.2, "body_girth": 1.5, "chest_width": 0.8,
-         "belly_depth": 0.8, "neck_length": -1.2, "neck_thickness": 1.6, "tail_length": -2.2, "tail_thickness": 0.6,
-         "body_length": 0.4}
-_LION = {"size": 0.75, "neck_raise": -0.7, "muzzle_length": -1.0, "muzzle_width": 0.6, "head_size": 0.9, "ear_size": -1.6,
-         "ear_pointiness": -1.0, "limb_thickness": 1.3, "body_girth": 0.5, "chest_depth": 0.4, "belly_depth": 0.1,
-         "neck_thickness": 0.9, "neck_length": -0.6, "tail_length": 1.1, "tail_thickness": -0.4, "body_length": 0.5}
-
-
-def _with(base: dict, **delta) -> dict:
-    out = dict(base)
-    for k, v in delta.items():
-        out[k] = out.get(k, 0.0) + v
-    return out
-
-
-BREEDS: dict[str, dict[str, dict]] = {
-    "dog": {
-        "labrador": _with(_DOG, body_girth=0.3),
-        "greyhound": _with(_DOG, limb_length=1.0, body_girth=-0.8, chest_depth=1.0, belly_depth=-1.8,
-                           muzzle_length=0.8, muzzle_width=-0.6, limb_thickness=-0.8, neck_length=0.5,
-                           tail_length=0.4, tail_thickness=-0.9, ear_size=-0.6, ear_droop=-0.4, size=0.05),
-        "dachshund": _with(_DOG, limb_length=-2.3, body_length=1.2, muzzle_length=0.6, ear_droop=0.4, ear_size=0.5,
-                           size=-0.45, chest_depth=0.5, limb_thickness=0.2),
-        "bulldog": _with(_DOG, muzzle_length=-2.4, muzzle_width=1.0, head_size=1.0, chest_width=2.0, limb_length=-1.3,
-                         limb_thickness=1.0, body_length=-0.6, neck_length=-1.6, neck_thickness=1.2,
-                         tail_length=-1.9, ear_size=-0.8, ear_droop=-0.6, size=-0.3),
-        "husky": _with(_DOG, ear_droop=-1.6, ear_pointiness=0.6, ear_size=-0.2, tail_thickness=1.0, body_girth=0.1),
-        "german_shepherd": _with(_DOG, ear_droop=-1.6, ear_size=0.4, ear_pointiness=0.5, body_length=0.3, size=0.1,
-                                 tail_thickness=0.7),
-        "beagle": _with(_DOG, size=-0.35, ear_droop=0.5, ear_size=0.5, limb_length=-0.5, muzzle_length=-0.3),
-        "pug": _with(_DOG, size=-0.5, muzzle_length=-2.6, muzzle_width=0.6, head_size=1.2, limb_length=-0.9,
-                     body_girth=0.4, ear_size=-0.6, tail_length=-1.8, neck_length=-1.2),
-    },
-    "cat": {
-        "domestic_shorthair": dict(_CAT),
-        "maine_coon": _with(_CAT, size=0.1, tail_thickness=0.5, body_girth=0.3, ear_size=0.2),
-        "siamese": _with(_CAT, body_girth=-0.3, limb_length=0.3, ear_size=0.6, muzzle_length=0.4),
-        "persian": _with(_CAT, muzzle_length=-0.6, body_girth=0.4, limb_length=-0.6, ear_size=-0.6, tail_length=-0.5),
-        "british_shorthair": _with(_CAT, body_girth=0.5, head_size=0.3, ear_size=-0.4, limb_thickness=0.4),
-    },
-    "fox": {
-        "red_fox": dict(_FOX),
-        "arctic_fox": _with(_FOX, ear_size=-0.8, muzzle_length=-0.5, limb_length=-0.3, body_girth=0.3, size=-0.03),
-        "fennec_fox": _with(_FOX, ear_size=2.0, size=-0.25, muzzle_length=-0.4),
-        "grey_fox": _with(_FOX, limb_length=-0.1, tail_thickness=-0.3),
-    },
-    "wolf": {
-        "grey_wolf": dict(_WOLF),
-        "arctic_wolf": _with(_WOLF, ear_size=-0.4, muzzle_length=-0.3, body_girth=0.3),
-        "timber_wolf": _with(_WOLF, size=0.08, limb_length=0.2),
-        "coyote": _with(_WOLF, size=-0.2, body_girth=-0.3, ear_size=0.5, muzzle_width=-0.4),
-    },
-    "bear": {
-        "brown_bear": dict(_BEAR),
-        "grizzly_bear": _with(_BEAR, size=0.1, body_girth=0.2),
-        "polar_bear": _with(_BEAR, size=0.15, neck_length=0.9, head_size=-0.4, muzzle_length=0.6, ear_size=-0.2),
-        "black_bear": _with(_BEAR, size=-0.2, muzzle_length=0.3, ear_size=0.5),
-        "spectacled_bear": _with(_BEAR, size=-0.25, muzzle_length=-0.3),
-    },
-    "lion": {
-        "lion_male": _with(_LION, head_size=0.2, neck_thickness=0.4),
-        "lioness": _with(_LION, size=-0.1, head_size=-0.3, body_girth=-0.3),
-        "asiatic_lion": _with(_LION, size=-0.05, belly_depth=0.3),
-        "white_lion": _with(_LION, size=0.05),
-    },
+# keys no table figure measures: head carriage, neck, belly line (sculpted by eye per species)
+_SPECIES_BASE: dict[str, dict[str, float]] = {
+    "dog": {"neck_raise": 0.0, "leg_taper": 0.6, "shoulder_mass": 0.2, "haunch_mass": 0.3, "waist": 0.2},
+    # cat: round short skull with a domed forehead, supple tucked waist, strong haunches, small round paws
+    "cat": {"neck_raise": -0.5, "neck_length": -1.5, "neck_thickness": 0.3, "chest_depth": -0.6, "belly_depth": 0.2,
+            "limb_thickness": -0.1, "forehead": 1.2, "leg_taper": 0.5, "waist": 0.6,
+            "haunch_mass": 0.8, "shoulder_mass": 0.3, "paw_size": -0.4},
+    "fox": {"neck_raise": -0.3, "neck_length": -0.6, "chest_depth": -0.3, "limb_thickness": -0.4, "leg_taper": 0.5,
+            "waist": 0.4, "paw_size": -0.4, "forehead": 0.2},
+    "wolf": {"neck_raise": -0.4, "chest_depth": 0.8, "chest_width": -0.4, "belly_depth": -1.0, "neck_thickness": 0.4,
+             "leg_taper": 0.7, "shoulder_mass": 0.4, "waist": 0.5, "paw_size": 0.6, "mane": 0.3},
+    # bear: plantigrade feet, big paws, a shoulder hump, columnar legs, a round domed head
+    "bear": {"neck_raise": -1.3, "neck_length": -1.2, "neck_thickness": 1.6, "belly_depth": 0.8, "limb_thickness": 0.6,
+             "plantigrade": 1.0, "paw_size": 1.6, "shoulder_mass": 1.6, "haunch_mass": 0.8, "leg_taper": -0.2,
+             "forehead": 0.4},
+    "lion": {"neck_raise": -0.7, "neck_length": -0.6, "neck_thickness": 0.9, "chest_depth": 0.5, "chest_width": 0.3,
+             "belly_depth": -0.3, "limb_thickness": 0.3, "shoulder_mass": 1.0, "haunch_mass": 0.6, "waist": 0.7,
+             "leg_taper": 0.4, "paw_size": 1.0, "forehead": 0.5},
 }
+# manes and ruffs by table id (males of the maned lions; the mane's fur length comes from the groom)
+_MANE = {"lion": 1.0, "white_lion": 1.0, "asiatic_lion": 0.6}
+_COAT_MANE = {"long": 0.35, "medium": 0.1}  # long-coated breeds carry a ruff
+# ear type → (ear_droop, ear_pointiness); droop unit is 0.8 rad
+_EAR = {"erect": (0.0, 0.6), "semi-erect": (0.6, 0.3), "drop": (1.8, -0.2), "rose": (1.1, 0.0), "button": (1.3, 0.2),
+        "round": (0.0, -1.0)}
+_TAIL = {"bushy": 1.5, "curled": 0.7, "sickle": 0.3, "straight": 0.0, "docked": 0.2, "short": 0.6}  # tail_thickness
+_COAT_TAIL = {"hairless": -0.8, "smooth": -0.6, "short": -0.2, "medium": 0.2, "long": 0.5, "wire": 0.0, "curly": 0.2}
+# build → (limb_thickness, chest_width, belly_depth)
+_BUILD = {"slender": (-0.8, -0.6, -1.4), "lean": (-0.4, -0.3, -0.7), "medium": (0.0, 0.0, 0.0),
+          "sturdy": (0.4, 0.4, 0.1), "stocky": (1.0, 1.4, 0.3), "massive": (1.8, 0.8, 0.5)}
+
+# build → muscle mass over shoulders (haunches get 0.7 of it)
+_BUILD_MUSCLE = {"slender": -0.4, "lean": -0.2, "medium": 0.0, "sturdy": 0.3, "stocky": 0.6, "massive": 0.9}
+
+# fitted keys and the scale-free figure each one mainly answers to
+FIT_KEYS = ("body_length", "limb_length", "head_size", "muzzle_length", "ear_size", "tail_length", "body_girth",
+            "skull_length")
+RATIOS = ("body_length", "leg_fraction", "head_length", "muzzle_ratio", "ear_size", "tail_length", "mass")
+_WEIGHT = np.array([1.0, 1.5, 1.0, 1.0, 0.7, 0.7, 0.8])  # per ratio (log residual)
+_DAMPING = 1e-3
+# skull width (cephalic index): the skull_width key widens the cranium alone and is solved after the main fit so
+# the measured breadth / head length matches the table (measure.py's skull_width); broad-headed breeds also get
+# a somewhat broader muzzle (muzzle_width β per unit of CI above the species' typical value).
+_CI_REF = {"dog": 0.5, "cat": 0.85, "fox": 0.46, "wolf": 0.5, "bear": 0.58, "lion": 0.72}
+_MUZZLE_WIDTH_PER_CI = 2.5
+_LO_MW, _HI_MW = -1.2, 2.5
+_LO_SW, _HI_SW = -1.6, 2.4  # skull_width β range (cage factor 0.6 … 1.6)
+# allowed cage factor 1 + unit·β per fitted key (keeps the cage valid and the animal plausible)
+_FACTOR = {"body_length": (0.6, 2.2), "limb_length": (0.35, 1.6), "head_size": (0.6, 1.5), "muzzle_length": (0.12, 2.0),
+           "ear_size": (0.15, 2.6), "tail_length": (0.05, 2.8), "body_girth": (0.6, 1.9),
+           "skull_length": (0.75, 1.9)}
+_LO = np.array([(_FACTOR[k][0] - 1.0) / KEY_UNITS[k][0] for k in FIT_KEYS])
+_HI = np.array([(_FACTOR[k][1] - 1.0) / KEY_UNITS[k][0] for k in FIT_KEYS])
+_FIT_IDX = np.array([_K[k] for k in FIT_KEYS])
+
+
+def base_coeffs(species: str, m: Morphology, coat_length: str = "short") -> np.ndarray:
+    """Coefficients [K] from the species base and the categorical figures (fitted keys left at 0)."""
+    _check_species(species)
+    c = np.zeros(len(SHAPE_KEY_NAMES))
+    for k, v in _SPECIES_BASE[species].items():
+        c[_K[k]] += v
+    droop, point = _EAR[m.ear_type]
+    c[_K["ear_droop"]] += droop
+    c[_K["ear_pointiness"]] += point
+    c[_K["tail_thickness"]] += _TAIL[m.tail_carriage] + _COAT_TAIL[coat_length] + (0.3 if species in ("fox", "wolf") else 0.0)
+    limb, chest, belly = _BUILD[m.build]
+    c[_K["limb_thickness"]] += limb
+    c[_K["chest_width"]] += chest
+    c[_K["belly_depth"]] += belly
+    muscle = _BUILD_MUSCLE[m.build]
+    c[_K["shoulder_mass"]] += muscle
+    c[_K["haunch_mass"]] += 0.7 * muscle
+    c[_K["paw_size"]] += 0.3 * muscle
+    return c
+
+
+def mane_coeff(species: str, breed_id: str | None, coat_length: str) -> float:
+    """The ``mane`` key of a breed: maned lions by id, a ruff for long coats (dogs, cats, wolves, foxes)."""
+    if breed_id in _MANE:
+        return _MANE[breed_id]
+    return 0.0 if species in ("lion", "bear") else _COAT_MANE.get(coat_length, 0.0)
+
+
+def target_ratios(m: Morphology) -> np.ndarray:
+    """The scale-free figures [7] (order RATIOS) of a morphology."""
+    h = m.shoulder_height_m
+    return np.array([m.body_length_m / h, m.leg_fraction, m.head_length_m / h, m.muzzle_ratio, m.ear_size,
+                     max(m.tail_length_m, 0.01) / m.body_length_m, m.mass_kg / (1000.0 * h ** 3)])
+
+
+class _Evaluator:
+    """Fast morphometrics of t.shape(c) for the fitter (same arithmetic as template.shape + measure.measure)."""
+
+    def __init__(self, template):
+        from animallift.canon.measure import _landmarks
+        from animallift.canon.skeleton import JOINT_INDEX
+
+        self.t = template
+        self.lm = _landmarks(template)
+        self.v0 = template.vertices.astype(np.float64)
+        self.dirs = template.shape_dirs.astype(np.float64).reshape(len(template.shape_dirs), -1)
+        self.elbow = template.joint_regressor[[JOINT_INDEX["LLeg2"], JOINT_INDEX["RLeg2"]]].astype(np.float64)
+
+    def cephalic_index(self, c: np.ndarray) -> float:
+        """Widest head breadth / head length of t.shape(c) (measure.py's skull_width)."""
+        v = self.v0 + (np.asarray(c[:-1], dtype=np.float64) @ self.dirs).reshape(self.v0.shape)
+        rings = self.lm.rings
+        centre = v[rings].mean(axis=1)
+        head = np.linalg.norm(v[self.lm.nose].mean(axis=0) - centre[11])
+        return float(np.linalg.norm(v[rings[11:, 3]] - v[rings[11:, 9]], axis=1).max() / head)
+
+    def ratios(self, c: np.ndarray) -> tuple[np.ndarray, float]:
+        """(ratios [7] in RATIOS order, shoulder height at size 0)."""
+        from animallift.canon.measure import _polyline, mesh_volume
+
+        v = self.v0 + (np.asarray(c[:-1], dtype=np.float64) @ self.dirs).reshape(self.v0.shape)
+        v[:, 2] -= v[self.t.ground_vertices, 2].mean()
+        lm = self.lm
+        h = v[lm.back, 2].max()
+        body = v[lm.chest, 0].max() - v[lm.rump, 0].min()
+        elbow = (self.elbow @ v)[:, 2].mean()
+        centre = v[lm.rings].mean(axis=1)
+        nose = v[lm.nose].mean(axis=0)
+        head = np.linalg.norm(nose - centre[11])
+        skull = np.linalg.norm(centre[13] - centre[11])
+        ear = _polyline(v[lm.ear].mean(axis=1))
+        tail = _polyline(v[lm.tail].mean(axis=1))
+        vol = mesh_volume(v, self.t.faces)
+        muzzle = np.linalg.norm(nose - centre[13])
+        r = np.array([body / h, elbow / h, head / h, muzzle / skull, ear / head, tail / body, vol / h ** 3])
+        return r, float(h)
+
+
+@lru_cache(maxsize=2)
+def _evaluator(template) -> _Evaluator:
+    return _Evaluator(template)
+
+
+def _template(template=None):
+    if template is None:
+        from animallift.canon.template import load_template
+        template = load_template()
+    return template
+
+
+@lru_cache(maxsize=16)
+def _jacobian(template, species: str) -> np.ndarray:
+    """d log(ratio) / d β at the species base (finite differences), [7 ratios, 8 fitted keys]."""
+    ev = _evaluator(template)
+    m = next(b for b in breeds_of(species)).morphology
+    c0 = base_coeffs(species, m)
+    r0 = np.log(ev.ratios(c0)[0])
+    J = np.empty((len(RATIOS), len(FIT_KEYS)))
+    for j, k in enumerate(FIT_KEYS):
+        c = c0.copy()
+        c[_K[k]] += 0.25
+        J[:, j] = (np.log(ev.ratios(c)[0]) - r0) / 0.25
+    return J
+
+
+@dataclass(frozen=True)
+class Fit:
+    """attributes_to_coeffs result: coeffs [K]; log_error [7] = log(measured / target) per RATIOS entry."""
+
+    coeffs: np.ndarray
+    log_error: np.ndarray
+    iterations: int
+
+
+def fit_coeffs(species: str, m: Morphology, coat_length: str = "short", template=None, iterations: int = 20,
+               mane: float | None = None) -> Fit:
+    """Solve the fitted keys so the measured shape matches ``m`` (see the module docstring).
+
+    Damped Gauss–Newton on the weighted log residuals with Broyden updates of the species Jacobian (no extra
+    shape evaluations per step) and step halving; keys stay inside their valid range. The skull_width key is
+    then solved (secant steps) so the measured cephalic index matches ``m.skull_width``, and the main fit is
+    polished once more (the broader skull adds a little mass). ``mane``: the mane key (None: from the coat)."""
+    t = _template(template)
+    ev = _evaluator(t)
+    c = base_coeffs(species, m, coat_length)
+    c[_K["mane"]] = mane_coeff(species, None, coat_length) if mane is None else float(mane)
+    c[_K["muzzle_width"]] = float(np.clip(_MUZZLE_WIDTH_PER_CI * (m.skull_width - _CI_REF[species]), _LO_MW, _HI_MW))
+    c, r, it = _gauss_newton(ev, _jacobian(t, species).copy(), c, np.log(target_ratios(m)), iterations)
+    c = _solve_skull_width(ev, c, m.skull_width)
+    c, r, it2 = _gauss_newton(ev, _jacobian(t, species).copy(), c, np.log(target_ratios(m)), max(3, iterations // 4))
+    c[_K["size"]] = m.shoulder_height_m / ev.ratios(c)[1] - 1.0
+    return Fit(coeffs=c, log_error=r, iterations=it + it2)
+
+
+def _solve_skull_width(ev: "_Evaluator", c: np.ndarray, target_ci: float, steps: int = 3) -> np.ndarray:
+    """Set the skull_width key so the measured breadth / head length equals ``target_ci`` (secant, clipped)."""
+    k = _K["skull_width"]
+    c = c.copy()
+    x0, f0 = c[k], ev.cephalic_index(c) - target_ci
+    x1 = float(np.clip(x0 + (0.5 if f0 < 0 else -0.5), _LO_SW, _HI_SW))
+    for _ in range(steps):
+        c[k] = x1
+        f1 = ev.cephalic_index(c) - target_ci
+        if abs(f1) < 2e-3 or abs(f1 - f0) < 1e-9:
+            break
+        x0, f0, x1 = x1, f1, float(np.clip(x1 - f1 * (x1 - x0) / (f1 - f0), _LO_SW, _HI_SW))
+    c[k] = x1
+    return c
+
+
+def _gauss_newton(ev: "_Evaluator", J: np.ndarray, c: np.ndarray, target: np.ndarray, iterations: int):
+    """(coeffs, log residual [7], iterations) of the damped Gauss–Newton fit of the FIT_KEYS from ``c``."""
+    w2 = _WEIGHT ** 2
+    r = np.log(ev.ratios(c)[0]) - target
+    cost = float(np.sum(w2 * r ** 2))
+    it, refreshed = 0, False
+    for it in range(1, iterations + 1):
+        A = J.T @ (w2[:, None] * J) + _DAMPING * np.eye(len(FIT_KEYS))
+        delta = -np.linalg.solve(A, J.T @ (w2 * r))
+        accepted = False
+        for alpha in (1.0, 0.5, 0.25, 0.1):
+            beta = np.clip(c[_FIT_IDX] + alpha * delta, _LO, _HI)
+            step = beta - c[_FIT_IDX]
+            if not np.any(step):
+                break
+            c_new = c.copy()
+            c_new[_FIT_IDX] = beta
+            r_new = np.log(ev.ratios(c_new)[0]) - target
+            # Broyden: make J reproduce the observed change along the step
+            J += np.outer((r_new - r) - J @ step, step) / float(step @ step)
+            cost_new = float(np.sum(w2 * r_new ** 2))
+            if cost_new < cost - 1e-10:
+                c, r, cost, accepted = c_new, r_new, cost_new, True
+                break
+        if np.abs(r).max() < 1e-3:
+            break
+        if not accepted:
+            if refreshed:
+                break
+            # the Broyden model went stale (strongly non-linear keys, e.g. tiny ears): one fresh
+            # finite-difference Jacobian at the current point, then carry on
+            J, refreshed = _local_jacobian(ev, c, r + target), True
+        else:
+            refreshed = False
+    return c, r, it
+
+
+def _local_jacobian(ev: "_Evaluator", c: np.ndarray, log_r0: np.ndarray, h: float = 0.1) -> np.ndarray:
+    """d log(ratio) / d β of the fitted keys at ``c`` (one-sided differences, stepping inwards at the limits)."""
+    J = np.empty((len(RATIOS), len(FIT_KEYS)))
+    for j, k in enumerate(FIT_KEYS):
+        step = -h if c[_K[k]] + h > _HI[j] else h
+        cc = c.copy()
+        cc[_K[k]] += step
+        J[:, j] = (np.log(ev.ratios(cc)[0]) - log_r0) / step
+    return J
+
+
+def attributes_to_coeffs(species: str, morphology: Morphology, coat_length: str = "short", template=None,
+                         mane: float | None = None) -> np.ndarray:
+    """Shape-key coefficients float64 [K] (order SHAPE_KEY_NAMES) whose measured morphology matches the figures."""
+    return fit_coeffs(species, morphology, coat_length, template, mane=mane).coeffs
+
+
+@lru_cache(maxsize=512)
+def breed_coeffs(breed_id: str) -> np.ndarray:
+    """Fitted coefficients [K] of a table entry (cached; read-only array)."""
+    b = get_breed(breed_id)
+    c = attributes_to_coeffs(b.species, b.morphology, b.coat.length, mane=mane_coeff(b.species, b.id, b.coat.length))
+    c.setflags(write=False)
+    return c
+
+
+# ------------------------------------------------------------------------------------------- presets (old API)
+class _SpeciesBreeds(Mapping):
+    """{breed id: sparse coefficient dict} of one species; iteration yields table ids, lookup also accepts the
+    old preset names (aliases). Coefficients are fitted lazily."""
+
+    def __init__(self, species: str):
+        self._species = species
+
+    def _ids(self) -> tuple[str, ...]:
+        return tuple(b.id for b in breeds_of(self._species))
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._ids())
+
+    def __len__(self) -> int:
+        return len(self._ids())
+
+    def __contains__(self, name) -> bool:
+        try:
+            return get_breed(name, self._species) is not None
+        except Exception:
+            return False
+
+    def __getitem__(self, name: str) -> dict[str, float]:
+        if name not in self:
+            raise KeyError(name)
+        c = breed_coeffs(get_breed(name, self._species).id)
+        return {k: float(c[i]) for i, k in enumerate(SHAPE_KEY_NAMES) if c[i] != 0.0}
+
+
+BREEDS: dict[str, Mapping[str, dict]] = {s: _SpeciesBreeds(s) for s in SPECIES}
+# the species' default breed for preset(species): its most typical ImageNet class
+_DEFAULT = {"dog": "labrador_retriever", "cat": "tabby", "fox": "red_fox", "wolf": "timber_wolf", "bear": "brown_bear",
+            "lion": "lion"}
 
 
 @dataclass(frozen=True)
 class ShapeSample:
-    """A sampled instance: coefficients [K] (order SHAPE_KEY_NAMES), canonical vertices [N,3], joints [35,3]."""
+    """A sampled instance: coefficients [K] (order SHAPE_KEY_NAMES), canonical vertices [N,3], joints [35,3].
+
+    ``breed`` is the training label (a table id); ``attributes`` the sampled real-unit figures (continuous
+    sampler only) and ``mix`` = {"a", "b", "w"} the two table breeds interpolated with weight w on b."""
 
     species: str
     breed: str
     coeffs: np.ndarray
     vertices: np.ndarray
     joints: np.ndarray
+    attributes: dict = field(default_factory=dict)
+    mix: dict = field(default_factory=dict)
 
 
 def _check_species(species: str) -> None:
-    if species not in BREEDS:
+    if species not in SPECIES:
         raise ValueError(f"unknown species {species!r}; choose one of {', '.join(SPECIES)}")
 
 
 def preset(species: str, breed: str | None = None) -> np.ndarray:
-    """Coefficient vector [K] of a breed (default: the species' first breed)."""
+    """Coefficient vector [K] of a breed (id or old name; default: the species' typical breed)."""
     _check_species(species)
-    table = BREEDS[species]
-    breed = breed or next(iter(table))
-    if breed not in table:
-        raise ValueError(f"unknown breed {breed!r} for {species}; choose one of {', '.join(table)}")
-    c = np.zeros(len(SHAPE_KEY_NAMES))
-    for k, v in table[breed].items():
-        c[SHAPE_KEY_NAMES.index(k)] = v
-    return c
+    name = breed or _DEFAULT[species]
+    if name not in BREEDS[species]:
+        raise ValueError(f"unknown breed {name!r} for {species}; choose one of {', '.join(BREEDS[species])}")
+    return np.array(breed_coeffs(get_breed(name, species).id))
 
 
 def species_mean(species: str) -> np.ndarray:
-    """Mean coefficients [K] over a species' breeds (the per-species baseline)."""
+    """Mean coefficients [K] over a species' table entries (the per-species baseline)."""
     _check_species(species)
-    return np.mean([preset(species, b) for b in BREEDS[species]], axis=0)
+    return np.mean([breed_coeffs(b.id) for b in breeds_of(species)], axis=0)
 
 
 def interpolate(a: np.ndarray, b: np.ndarray, w: float) -> np.ndarray:
@@ -142,10 +382,10 @@ def mix(coeff_list, weights) -> np.ndarray:
 
 def sample_coeffs(species: str, rng: np.random.Generator, breed: str | None = None,
                   noise: float = 0.18) -> tuple[str, np.ndarray]:
-    """(breed, coefficients): a breed preset, mixed with up to 30 % of a sibling breed, plus Gaussian jitter."""
+    """(breed, coefficients): a table breed's coefficients mixed with up to 30 % of a sibling, plus jitter."""
     _check_species(species)
     names = list(BREEDS[species])
-    breed = breed or names[int(rng.integers(len(names)))]
+    breed = get_breed(breed, species).id if breed else names[int(rng.integers(len(names)))]
     c = preset(species, breed)
     other = names[int(rng.integers(len(names)))]
     c = interpolate(c, preset(species, other), float(rng.uniform(0.0, 0.3)))
@@ -156,9 +396,116 @@ def sample_coeffs(species: str, rng: np.random.Generator, breed: str | None = No
 
 def sample(species: str, rng: np.random.Generator, breed: str | None = None, template=None) -> ShapeSample:
     """sample(species, rng) → shape coefficients → canonical vertices + joint positions."""
-    if template is None:
-        from animallift.canon.template import load_template
-        template = load_template()
+    template = _template(template)
     breed, c = sample_coeffs(species, rng, breed)
     v, j = template.shape(c)
     return ShapeSample(species=species, breed=breed, coeffs=c.astype(np.float32), vertices=v, joints=j)
+
+
+# ------------------------------------------------------------------------------------------ continuous breeds
+# Perturbation std of each figure, as a log-normal factor exp(N(0, σ)) (≈ σ relative). Lengths are perturbed
+# as ratios to the shoulder height and mass as mass / height³, so a taller sample is not also a fatter one.
+PERTURB_STD: dict[str, float] = {
+    "shoulder_height_m": 0.06,  # within-breed height spread (standards allow about ±5–8 %)
+    "body_length_m": 0.04, "leg_fraction": 0.03, "head_length_m": 0.04, "muzzle_ratio": 0.08, "skull_width": 0.04,
+    "ear_size": 0.08, "tail_length_m": 0.08, "mass_kg": 0.10,
+}
+MIX_PROBABILITY = 0.6
+"""share of samples interpolated between two breeds (else one breed, perturbed)"""
+MAX_MIX = 0.5
+"""largest interpolation weight on the second breed (the first stays the nearer one)"""
+
+
+def _log_figures(m: Morphology) -> np.ndarray:
+    """Scale-separated log figures [9]: log height, then log ratios (lengths / height, mass / height³)."""
+    h = m.shoulder_height_m
+    return np.log([h, m.body_length_m / h, m.leg_fraction, m.head_length_m / h, m.muzzle_ratio, m.skull_width,
+                   m.ear_size, max(m.tail_length_m, 0.01) / h, m.mass_kg / h ** 3])
+
+
+def _from_log(x: np.ndarray, like: Morphology) -> Morphology:
+    e = np.exp(x)
+    h = e[0]
+    return replace(like, shoulder_height_m=h, body_length_m=e[1] * h, leg_fraction=e[2], head_length_m=e[3] * h,
+                   muzzle_ratio=e[4], skull_width=e[5], ear_size=e[6], tail_length_m=e[7] * h, mass_kg=e[8] * h ** 3)
+
+
+_PERTURB = np.array([PERTURB_STD[k] for k in NUMERIC_FIELDS])
+
+
+def nearest_breed(m: Morphology, candidates: tuple[Breed, ...]) -> Breed:
+    """The candidate whose figures are closest to ``m`` (log figures scaled by the perturbation std)."""
+    x = _log_figures(m)
+    d = [np.sum(((x - _log_figures(b.morphology)) / _PERTURB) ** 2) for b in candidates]
+    return candidates[int(np.argmin(d))]
+
+
+@dataclass(frozen=True)
+class BreedSample:
+    """A continuous breed: ``breed`` = nearest table id (the label), ``attributes`` the sampled figures,
+    ``coeffs`` float64 [K], ``a``/``b``/``w`` the interpolated entries (b = a, w = 0 when not mixed)."""
+
+    species: str
+    breed: str
+    attributes: Morphology
+    coeffs: np.ndarray
+    a: str
+    b: str
+    w: float
+
+    @property
+    def entry(self) -> Breed:
+        return get_breed(self.breed)
+
+
+def sample_breed(rng: np.random.Generator, species: str | None = None, split: str | None = None,
+                 splits: Mapping[str, str] | None = None, breed: str | None = None, template=None) -> BreedSample:
+    """Sample a breed that need not exist: pick entry a (uniform species, then uniform breed, or the given
+    ``species``/``breed``), mix with a second entry b of the same species and split with probability
+    MIX_PROBABILITY (log-linear interpolation of the figures, weight w ~ U(0, MAX_MIX); categorical figures
+    and the coat follow a), perturb every figure by PERTURB_STD, fit the coefficients, and label the result
+    with the nearest entry among a's species and split.
+
+    ``split`` restricts the entries to those with ``splits[id] == split`` (``splits``: breed id → split, e.g.
+    datagen's breed-level split); without ``splits`` every entry is one pool. Draws a fixed number of values.
+    """
+    pool = [b for b in load_breeds() if splits is None or split is None or splits.get(b.id) == split]
+    if species is not None:
+        _check_species(species)
+    if breed is not None:
+        a = get_breed(breed, species)
+    else:
+        names = sorted({b.species for b in pool}) if species is None else [species]
+        if not names:
+            raise ValueError(f"no table breeds in split {split!r}")
+        sp = names[int(rng.integers(len(names)))]
+        cands = [b for b in pool if b.species == sp]
+        if not cands:
+            raise ValueError(f"no {sp} breeds in split {split!r}")
+        a = cands[int(rng.integers(len(cands)))]
+    group = splits.get(a.id) if splits is not None else None
+    siblings = tuple(b for b in load_breeds() if b.species == a.species and (splits is None or splits.get(b.id) == group))
+    other = siblings[int(rng.integers(len(siblings)))]
+    mixed = rng.random() < MIX_PROBABILITY
+    w = float(rng.uniform(0.0, MAX_MIX)) if mixed else 0.0
+    noise = rng.standard_normal(len(NUMERIC_FIELDS))
+    if not mixed:
+        other = a
+    x = (1.0 - w) * _log_figures(a.morphology) + w * _log_figures(other.morphology) + _PERTURB * noise
+    attrs = _from_log(x, a.morphology)
+    mane = (1.0 - w) * mane_coeff(a.species, a.id, a.coat.length) + w * mane_coeff(other.species, other.id,
+                                                                                   other.coat.length)
+    coeffs = attributes_to_coeffs(a.species, attrs, a.coat.length, template, mane=mane)
+    label = nearest_breed(attrs, siblings)
+    return BreedSample(species=a.species, breed=label.id, attributes=attrs, coeffs=coeffs, a=a.id, b=other.id, w=w)
+
+
+def sample_continuous(species: str, rng: np.random.Generator, breed: str | None = None,
+                      splits: Mapping[str, str] | None = None, template=None) -> ShapeSample:
+    """A continuous-breed ShapeSample of ``breed`` (entry a; partners from its split): datagen's shape sampler."""
+    t = _template(template)
+    s = sample_breed(rng, species=species, breed=breed, splits=splits, template=t)
+    v, j = t.shape(s.coeffs)
+    return ShapeSample(species=s.species, breed=s.breed, coeffs=s.coeffs.astype(np.float32), vertices=v, joints=j,
+                       attributes={k: round(float(getattr(s.attributes, k)), 5) for k in NUMERIC_FIELDS},
+                       mix={"a": s.a, "b": s.b, "w": round(s.w, 6)})

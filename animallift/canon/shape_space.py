@@ -32,6 +32,17 @@ KEY_UNITS: dict[str, tuple[float, tuple[str, ...]]] = {
     "limb_thickness": (0.3, ("leg", "sole")),
     "tail_length": (0.4, ("tail",)),
     "tail_thickness": (0.4, ("tail", "rump")),
+    # anatomy keys (issue 14)
+    "skull_width": (0.25, ("head", "muzzle", "nose", "ear", "neck")),
+    "skull_length": (0.25, ("head", "muzzle", "nose", "ear", "neck")),
+    "forehead": (1.0, ("head", "muzzle", "nose", "ear")),
+    "mane": (1.0, ("neck", "head", "torso", "ear", "leg_f", "muzzle")),
+    "shoulder_mass": (1.0, ("torso", "neck", "leg_f", "sole_f")),
+    "haunch_mass": (1.0, ("torso", "rump", "leg_h", "sole_h", "tail")),
+    "waist": (1.0, ("torso", "leg")),
+    "leg_taper": (1.0, ("leg", "sole")),
+    "paw_size": (0.3, ("leg", "sole")),
+    "plantigrade": (1.0, ("leg", "sole")),
 }
 SHAPE_KEY_NAMES: tuple[str, ...] = tuple(KEY_UNITS) + ("size",)
 

@@ -15,7 +15,28 @@ def register(sub) -> None:
     p.add_argument("--breed", default=None, help="breed preset of --species (default: random from --seed)")
     p.add_argument("--seed", type=int, default=0, help="seed of the sampled instance")
     p.add_argument("--res", type=int, default=1024, help="resolution of the UV part-label map")
+    p.add_argument("--breeds-sheet", action="store_true",
+                   help="also draw breeds.png: twelve table dog breeds from toy to giant, side view, to scale")
     p.set_defaults(func=run)
+
+
+SHEET_DOGS = ("chihuahua", "pug", "french_bulldog", "pembroke", "beagle", "basset", "labrador_retriever",
+              "german_shepherd", "siberian_husky", "borzoi", "whippet", "great_dane")
+_DEFAULT_TITLE = {"dog": "Labrador", "cat": "tabby", "fox": "red fox", "wolf": "timber wolf", "bear": "brown bear",
+                  "lion": "lion"}
+
+
+def _stack(parts: list[Path], path: Path) -> None:
+    """Stack PNG sheets vertically (same width) into ``path`` and remove the parts."""
+    from animallift.imaging import write_png
+    from animallift.synth.datagen_io import read_image
+
+    imgs = [read_image(p)[..., :3] for p in parts]
+    w = max(i.shape[1] for i in imgs)
+    imgs = [np.pad(i, ((0, 0), (0, w - i.shape[1]), (0, 0)), constant_values=255) for i in imgs]
+    write_png(path, np.concatenate(imgs, axis=0))
+    for p in parts:
+        p.unlink()
 
 
 def _demo_pose() -> np.ndarray:
@@ -46,7 +67,7 @@ def run(args) -> int:
     if args.species is not None and args.species not in SPECIES:
         raise InputError(f"unknown --species {args.species!r}; choose one of {', '.join(SPECIES)}")
     if args.breed is not None and (args.species is None or args.breed not in BREEDS[args.species]):
-        choices = ", ".join(BREEDS.get(args.species or "", {})) or "(give --species first)"
+        choices = ", ".join(BREEDS[args.species]) if args.species else "(give --species first)"
         raise InputError(f"unknown --breed {args.breed!r}; choose one of {choices}")
     if args.res < 16 or args.res & (args.res - 1):
         raise InputError(f"--res must be a power of two ≥ 16, got {args.res}")
@@ -74,8 +95,16 @@ def run(args) -> int:
 
     names = list(SPECIES)
     meshes = [(t.shape(preset(sp))[0], t.faces) for sp in names]
-    sheet(meshes, names, views=("side", "front"), path=out / "species.png", common_scale=False)
-    sheet(meshes, names, views=("side",), path=out / "species_to_scale.png", common_scale=True)
+    titles = [f"{sp} ({_DEFAULT_TITLE[sp]})" for sp in names]
+    sheet(meshes, titles, views=("side", "front", "three_quarter"), path=out / "species.png", common_scale=False)
+    sheet(meshes, titles, views=("side",), path=out / "species_to_scale.png", common_scale=True)
+    if args.breeds_sheet:
+        dogs = [(t.shape(preset("dog", b))[0], t.faces) for b in SHEET_DOGS]
+        sheet(dogs[:6], list(SHEET_DOGS[:6]), views=("side", "three_quarter"), path=out / "breeds_a.png",
+              common_scale=False)
+        sheet(dogs[6:], list(SHEET_DOGS[6:]), views=("side", "three_quarter"), path=out / "breeds_b.png",
+              common_scale=False)
+        _stack([out / "breeds_a.png", out / "breeds_b.png"], out / "breeds.png")
     fc = export.part_colors()[t.face_part]
     posed = lbs_np(verts, t.dense_weights(), joints, _demo_pose())
     sheet([(verts, t.faces), (posed, t.faces)], [label, "posed (LBS)"], views=("side", "three_quarter"),

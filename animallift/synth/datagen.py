@@ -24,7 +24,8 @@ from animallift.synth.poses import sample_pose
 
 DATASET_FORMAT = "animallift-dataset"
 DATASET_VERSION = 1
-_STREAMS = ("identity", "shape", "texture", "groom", "pose", "camera", "lighting", "background", "grain")
+_STREAMS = ("identity", "shape", "texture", "groom", "pose", "camera", "lighting", "background", "grain",
+            "children")
 
 
 @dataclass(frozen=True)
@@ -45,6 +46,10 @@ class DatagenConfig:
     """guide strands drawn in the render (a seeded subset when the groom has more)"""
     strand_width: float = 0.0012
     """rendered strand width at the root, metres (tapers to 40 % at the tip)"""
+    child_strands: int = 40000
+    """child strands interpolated from the guides for the render (∝ the groom's density; 0 = guides only)"""
+    render_points: int = 8
+    """points per rendered strand (guides are subsampled to it; the stored fur keeps strand_points)"""
     write_depth: bool = True
     """also write depth.exr"""
 
@@ -52,7 +57,8 @@ class DatagenConfig:
         return {"format": DATASET_FORMAT, "version": DATASET_VERSION, "template_digest": template_digest,
                 "texture_res": self.texture_res, "image_res": self.res, "fur_res": self.fur_res,
                 "strand_points": self.strand_points, "seed": self.seed,
-                "max_render_strands": self.max_render_strands, "strand_width": self.strand_width}
+                "max_render_strands": self.max_render_strands, "strand_width": self.strand_width,
+                "child_strands": self.child_strands, "render_points": self.render_points}
 
 
 def sample_seed(global_seed: int, index: int) -> int:
@@ -88,13 +94,15 @@ class Parts:
     breeds: Callable[[], Mapping[str, tuple[str, ...]]]
     """() -> {species: (breed, ...)}"""
     sample_shape: Callable[..., Any]
-    """(species, rng, breed=) -> ShapeSample(species, breed, coeffs [K], vertices [N,3], joints [35,3])"""
+    """(species, rng, breed=, splits=) -> ShapeSample(species, breed, coeffs [K], vertices [N,3], joints [35,3]);
+    ``breed`` in: the drawn table breed; out: the sample's label, which must lie in the same split (``splits``:
+    breed -> split, so a continuous sampler mixes only breeds of one split)"""
     coat_texture: Callable[..., tuple[np.ndarray, dict]]
     """(template, species, breed, rng, res) -> (rgb float32 [res,res,3] sRGB in [0,1], info dict)"""
     groom: Callable[..., Any]
     """(template, vertices, species, breed, rng, fur_res, strand_points) -> Groom"""
-    sample_camera: Callable[[np.ndarray, int], Any]
-    """(points [...,3], seed) -> Camera (with to_dict)"""
+    sample_camera: Callable[..., Any]
+    """(points [...,3], seed, head=points [H,3] of the head) -> Camera (with to_dict)"""
     sample_lighting: Callable[[int], Any]
     """(seed) -> Lighting (with to_dict)"""
     render: Callable[..., Any]
@@ -129,9 +137,9 @@ def default_parts() -> Parts:
         from animallift.canon import morphology
         from animallift.canon.template import load_template
         from animallift.synth.groom import groom
-        from animallift.synth.render.camera import sample_camera
+        from animallift.synth.render.camera import sample_photo_camera
         from animallift.synth.render.render import render, sample_lighting
-        from animallift.synth.render.scene import Strands
+        from animallift.synth.render.scene import RenderConfig, Strands
         from animallift.synth.texture import coat_texture
     except ImportError as exc:
         raise MissingPartError(f"dataset builder piece missing: {exc}; install the full project "
@@ -139,19 +147,22 @@ def default_parts() -> Parts:
 
     torch.set_num_threads(1)  # one process per core scales better than intra-op threads (renderer notes)
 
+    # photo effects of the training renders: background out of focus, JPEG compression (real photos are JPEGs)
+    photo = RenderConfig(dof_blur_px=(0.0, 2.5), jpeg_quality=(55, 95))
+
     def _render(vertices, faces, uv, uv_faces, texture, strands, camera, lighting, background, res, seed):
         return render(vertices, faces, uv, uv_faces, texture, strands, camera, lighting=lighting,
-                      background=background, res=res, seed=seed)
+                      background=background, res=res, seed=seed, config=photo)
 
     return Parts(template=load_template, breeds=lambda: breeds_by_species(morphology.BREEDS),
-                 sample_shape=morphology.sample, coat_texture=coat_texture, groom=groom,
-                 sample_camera=sample_camera, sample_lighting=sample_lighting, render=_render,
+                 sample_shape=morphology.sample_continuous, coat_texture=coat_texture, groom=groom,
+                 sample_camera=sample_photo_camera, sample_lighting=sample_lighting, render=_render,
                  strands=lambda points, colors, widths: Strands(points=points, colors=colors, widths=widths))
 
 
 def _strand_colors(groom, mask: np.ndarray, m: int) -> np.ndarray:
     """Per-strand (or per-point) sRGB colours of the valid cells from ``groom.colors``."""
-    colors = getattr(groom, "colors", None)
+    colors = groom.point_colors() if hasattr(groom, "point_colors") else getattr(groom, "colors", None)
     if colors is None:
         return np.full((m, 3), 0.5, dtype=np.float32)
     colors = np.asarray(colors, dtype=np.float32)
@@ -174,13 +185,53 @@ def fur_preview(offsets: np.ndarray, density: np.ndarray, mask: np.ndarray) -> n
     return np.clip(img, 0.0, 1.0).astype(np.float32)
 
 
+def _render_strands(posed_pts: np.ndarray, colors: np.ndarray, density: np.ndarray, cfg: DatagenConfig,
+                    rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(points [M+C,P,3], colours [M+C,P,3] or [M,3], widths [M+C,P]) drawn in the render: the posed guides
+    subsampled to cfg.render_points plus the child strands interpolated from them (render/children.py)."""
+    from animallift.synth.render.children import ChildConfig, _subsample, child_strands
+
+    idx = _subsample(posed_pts.shape[1], cfg.render_points)
+    g_pts = posed_pts[:, idx]
+    col = np.asarray(colors, dtype=np.float32)
+    g_col = col[:, idx] if col.ndim == 3 else np.broadcast_to(col[:, None], g_pts.shape).copy()
+    if cfg.child_strands > 0 and len(posed_pts) > 1:
+        c_pts, c_col = child_strands(posed_pts, col, density, rng,
+                                     ChildConfig(budget=cfg.child_strands, points=cfg.render_points))
+        g_pts, g_col = np.concatenate([g_pts, c_pts]), np.concatenate([g_col, c_col])
+    taper = np.linspace(1.0, 0.4, g_pts.shape[1], dtype=np.float32)
+    return g_pts, g_col, np.broadcast_to(cfg.strand_width * taper, g_pts.shape[:2]).copy()
+
+
+def head_vertices(template) -> np.ndarray:
+    """Indices of the template vertices on the head (face, muzzle, nose, jaw, ears): what a portrait frames."""
+    from animallift.canon.parts import PART_ID
+
+    if getattr(template, "face_part", None) is None:  # a stand-in template without part labels (tests)
+        return np.zeros(0, dtype=np.int64)
+    key = ("head_vertices", template.digest)
+    if key not in _HEAD_CACHE:
+        ids = [PART_ID[n] for n in ("face", "muzzle", "nose", "jaw", "ear")]
+        faces = np.asarray(template.faces)[np.isin(np.asarray(template.face_part), ids)]
+        _HEAD_CACHE[key] = np.unique(faces)
+    return _HEAD_CACHE[key]
+
+
+_HEAD_CACHE: dict = {}
+
+
 def build_sample(index: int, seed: int, cfg: DatagenConfig, splits: Mapping[str, str], parts: Parts) -> dict:
     """Generate one sample in memory: {"meta": dict, "files": {name: bytes-producing payload}}."""
     t = parts.template()
     rng = sample_streams(seed)
-    species, breed = sample_identity(seed, parts.breeds())
+    species, drawn = sample_identity(seed, parts.breeds())
 
-    shape = parts.sample_shape(species, rng["shape"], breed=breed)
+    # continuous breeds: the drawn entry mixed with a sibling of its split and perturbed; the label is the
+    # nearest entry of that split, so the breed-level split holds for labels and for every mixed-in breed
+    shape = parts.sample_shape(species, rng["shape"], breed=drawn, splits=splits)
+    breed = shape.breed
+    if splits[breed] != splits[drawn]:
+        raise RuntimeError(f"shape sampler labelled a {splits[drawn]} breed {drawn!r} as {breed!r} of {splits[breed]}")
     rest_v = np.asarray(shape.vertices, dtype=np.float32)
     rest_j = np.asarray(shape.joints, dtype=np.float32)
     texture, tex_info = parts.coat_texture(t, species, breed, rng["texture"], cfg.texture_res)
@@ -197,16 +248,17 @@ def build_sample(index: int, seed: int, cfg: DatagenConfig, splits: Mapping[str,
     root_bary = getattr(g, "root_bary_map", g.root_bary)
     pts, rf, rb = strands_from_offsets(offsets, mask, root_face, root_bary, rest_v, t.faces)
     colors = _strand_colors(g, mask, len(pts))
+    dens = np.asarray(g.density, dtype=np.float32)[mask] if np.shape(g.density) == mask.shape \
+        else np.ones(len(pts), np.float32)
     if len(pts) > cfg.max_render_strands:  # seeded subset, kept in UV order for stable bytes
         keep = np.sort(rng["groom"].choice(len(pts), cfg.max_render_strands, replace=False))
-        pts, rf, rb, colors = pts[keep], rf[keep], rb[keep], colors[keep]
+        pts, rf, rb, colors, dens = pts[keep], rf[keep], rb[keep], colors[keep], dens[keep]
     posed_pts = pose_strands(pts, rf, rb, rest_v, posed.vertices, t.faces, weights=t.dense_weights(),
                              transforms=posed.transforms)
-    taper = np.linspace(1.0, 0.4, posed_pts.shape[1], dtype=np.float32)
-    strands = parts.strands(posed_pts, colors, np.broadcast_to(cfg.strand_width * taper, posed_pts.shape[:2]).copy())
+    strands = parts.strands(*_render_strands(posed_pts, colors, dens, cfg, rng["children"]))
 
     cloud = np.concatenate([posed.vertices, posed_pts.reshape(-1, 3)])
-    camera = parts.sample_camera(cloud, _int_seed(rng["camera"]))
+    camera = parts.sample_camera(cloud, _int_seed(rng["camera"]), head=posed.vertices[head_vertices(t)])
     lighting = parts.sample_lighting(_int_seed(rng["lighting"]))
     background = _int_seed(rng["background"])
     result = parts.render(posed.vertices, t.faces, t.uv, t.uv_faces, texture, strands, camera, lighting,
@@ -218,6 +270,7 @@ def build_sample(index: int, seed: int, cfg: DatagenConfig, splits: Mapping[str,
         "id": io.sample_id(index), "index": int(index), "split": splits[breed], "species": species, "breed": breed,
         "seed": int(seed), "shape_coeffs": np.asarray(shape.coeffs, dtype=np.float64).round(6),
         "pose": posed.pose.astype(np.float64).round(6), "trans": posed.trans.astype(np.float64).round(6),
+        "breed_drawn": drawn, "breed_attributes": getattr(shape, "attributes", {}), "breed_mix": getattr(shape, "mix", {}),
         "pose_name": pose.name, "gait_phase": pose.phase, "camera": camera, "lighting": lighting,
         "background_seed": background, "texture_info": tex_info, "num_strands": int(mask.sum()),
         "template_digest": t.digest,

@@ -85,7 +85,24 @@ PRESETS: dict[str, GroomPreset] = {p.name: p for p in (
                 clump_size=0.025, frizz=0.06, tail=0.8, ruff=1.2),
     GroomPreset("lion_mane", (0.012, 0.02), 3.0e5, 14.0, 0.3, clump=0.15, mane=11.0, tail_tuft=4.0, ruff=1.0),
     GroomPreset("short_lion", (0.012, 0.02), 3.0e5, 14.0, 0.3, clump=0.12, tail_tuft=3.0),
+    GroomPreset("hairless", (0.0025, 0.004), 0.6e5, 5.0, 0.0, flatten=2.0, clump=0.0, frizz=0.02, tail=1.0,
+                tail_tuft=2.0),
+    GroomPreset("wire", (0.025, 0.045), 3.5e5, 32.0, 0.1, flatten=0.6, curl=0.05, curl_turns=1.0, clump=0.3,
+                clump_size=0.012, frizz=0.15, angle_noise_deg=20.0, ruff=1.2),
+    GroomPreset("curly", (0.035, 0.06), 3.5e5, 35.0, 0.2, flatten=0.5, curl=0.25, curl_turns=3.0, clump=0.4,
+                clump_size=0.01, frizz=0.08, tail=1.2),
 )}
+# table coat length class → preset, per species (breeds.yaml entries without a hand-tuned BREED_PRESET entry)
+COAT_PRESET: dict[str, dict[str, str]] = {
+    "dog": {"hairless": "hairless", "smooth": "short_smooth", "short": "short_dog", "medium": "husky_double",
+            "long": "long_collie", "wire": "wire", "curly": "curly"},
+    "cat": {"hairless": "hairless", "smooth": "short_cat", "short": "short_cat", "medium": "long_cat",
+            "long": "long_cat", "wire": "short_cat", "curly": "long_cat"},
+    "fox": {k: "bushy_fox" for k in ("hairless", "smooth", "short", "medium", "long", "wire", "curly")},
+    "wolf": {k: "husky_double" for k in ("hairless", "smooth", "short", "medium", "long", "wire", "curly")},
+    "bear": {k: "thick_bear" for k in ("hairless", "smooth", "short", "medium", "long", "wire", "curly")},
+    "lion": {k: "short_lion" for k in ("hairless", "smooth", "short", "medium", "long", "wire", "curly")},
+}
 
 BREED_PRESET: dict[str, dict[str, str | dict[str, float]]] = {
     "dog": {"labrador": "short_dog", "greyhound": "short_smooth", "bulldog": "short_smooth", "pug": "short_smooth",
@@ -98,7 +115,7 @@ BREED_PRESET: dict[str, dict[str, str | dict[str, float]]] = {
     "wolf": {"grey_wolf": "husky_double", "arctic_wolf": "husky_double", "timber_wolf": "husky_double",
              "coyote": "husky_double"},
     "bear": {b: "thick_bear" for b in ("brown_bear", "grizzly_bear", "polar_bear", "black_bear", "spectacled_bear")},
-    "lion": {"lion_male": "lion_mane", "white_lion": "lion_mane", "asiatic_lion": "lion_mane",
+    "lion": {"lion_male": "lion_mane", "lion": "lion_mane", "white_lion": "lion_mane", "asiatic_lion": "lion_mane",
              "lioness": "short_lion"},
 }
 
@@ -111,9 +128,27 @@ _BREED_TWEAKS: dict[str, dict] = {  # breed-specific departures from the preset
 }
 
 
+def _table_choice(species: str, breed: str):
+    """(hand-tuned name, choice) for a table id or old name: the BREED_PRESET entry of the breed or one of its
+    aliases, else the preset of its coat length class (COAT_PRESET); (breed, "short_dog") if unknown."""
+    table = BREED_PRESET.get(species, {})
+    if breed in table:
+        return breed, table[breed]
+    from animallift.canon.breeds import BreedTableError, get_breed
+    try:
+        entry = get_breed(breed)
+    except BreedTableError:
+        return breed, "short_dog"
+    for name in (entry.id, *entry.aliases):
+        if name in table:
+            return name, table[name]
+    return entry.id, COAT_PRESET.get(species, COAT_PRESET["dog"])[entry.coat.length]
+
+
 def preset_for(species: str, breed: str, rng: np.random.Generator) -> GroomPreset:
-    """The groom preset of a breed (a seeded choice where a breed has coat varieties), with breed tweaks."""
-    choice = BREED_PRESET.get(species, {}).get(breed, "short_dog")
+    """The groom preset of a breed (a seeded choice where a breed has coat varieties), with breed tweaks.
+    Table breeds without a hand-tuned entry follow their coat length class (COAT_PRESET)."""
+    breed, choice = _table_choice(species, breed)
     if isinstance(choice, dict):
         names = list(choice)
         p = np.asarray([choice[n] for n in names])

@@ -98,7 +98,28 @@ def _black_and_tan(k: Coat, tan="tan") -> None:
     k.paint("tan_underside", tan, L.underside(s, nz, -0.6, 0.15) * 0.8)
 
 
+HANDCRAFTED_DOGS = ("labrador", "greyhound", "dachshund", "bulldog", "husky", "german_shepherd", "beagle", "pug")
+HANDCRAFTED_CATS = ("siamese", "british_shorthair", "persian", "maine_coon", "domestic_shorthair")
+
+
+def _table_or(breed: str, handcrafted, s, nz, rng):
+    """(name of the hand-written recipe, None) or (None, table-driven Coat) for a table breed."""
+    from animallift.synth.texture_coats_table import resolve, table_coat
+    name = resolve(breed, handcrafted)
+    if name is not None:
+        return name, None
+    from animallift.canon.breeds import BreedTableError, get_breed
+    try:
+        get_breed(breed)
+    except BreedTableError:
+        return breed, None  # not in the table: the recipe's default branch
+    return None, table_coat(breed, s, nz, rng)
+
+
 def dog(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
+    breed, k = _table_or(breed, HANDCRAFTED_DOGS, s, nz, rng)
+    if k is not None:
+        return k
     if breed == "labrador":
         color = _pick(rng, {"yellow": 0.45, "black": 0.35, "chocolate": 0.2})
         k = Coat(s, nz, rng, f"solid_{color}", color, "brown" if color != "yellow" else "amber",
@@ -213,6 +234,9 @@ def _tabby(k: Coat, kind: str, stripe) -> None:
 
 
 def cat(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
+    breed, k = _table_or(breed, HANDCRAFTED_CATS, s, nz, rng)
+    if k is not None:
+        return k
     eye = _pick(rng, {"green": 0.4, "yellow": 0.35, "amber": 0.2, "copper": 0.05})
     if breed == "siamese":
         k = Coat(s, nz, rng, "colourpoint", "cream", "blue", "brown")

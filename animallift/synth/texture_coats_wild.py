@@ -6,11 +6,14 @@ import numpy as np
 from animallift.synth import groom_fields as gf
 from animallift.synth import texture_layers as L
 from animallift.synth.noise import Noise3
-from animallift.synth.texture_coats import Coat, _pick
+from animallift.synth.texture_coats import Coat, _pick, _table_or
 from animallift.synth.texture_surface import Surface
 
 
 def fox(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
+    breed, k = _table_or(breed, ("arctic_fox", "fennec_fox", "grey_fox", "red_fox"), s, nz, rng)
+    if k is not None:
+        return k
     if breed == "arctic_fox":
         morph = _pick(rng, {"white": 0.75, "blue": 0.25})
         k = Coat(s, nz, rng, f"arctic_{morph}", "white" if morph == "white" else (0.42, 0.38, 0.36), "amber", "black")
@@ -53,6 +56,9 @@ def fox(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
 
 
 def wolf(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
+    breed, k = _table_or(breed, ("arctic_wolf", "coyote", "timber_wolf", "grey_wolf"), s, nz, rng)
+    if k is not None:
+        return k
     if breed == "arctic_wolf":
         k = Coat(s, nz, rng, "arctic_white", (0.93, 0.91, 0.86), "amber", "black")
         k.shade(L.dorsal(s, nz, 0.4, 0.3), 0.92)
@@ -88,6 +94,9 @@ def wolf(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
 
 
 def bear(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
+    breed, k = _table_or(breed, ("polar_bear", "black_bear", "spectacled_bear", "grizzly_bear", "brown_bear"), s, nz, rng)
+    if k is not None:
+        return k
     legs = L.socks(s, nz, 2.0, 0.3)
     if breed == "polar_bear":
         k = Coat(s, nz, rng, "polar_cream", (0.93, 0.90, 0.80), "brown", "black")
@@ -125,6 +134,9 @@ def bear(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
 
 
 def lion(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
+    breed, k = _table_or(breed, ("white_lion", "lion_male", "asiatic_lion", "lioness", "lion"), s, nz, rng)
+    if k is not None:
+        return k
     white = breed == "white_lion"
     base = (0.93, 0.88, 0.76) if white else (0.80, 0.62, 0.38)
     k = Coat(s, nz, rng, "white_lion" if white else "tawny", base, "amber", "lion")
@@ -135,7 +147,7 @@ def lion(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
         k.shade(L.dorsal(s, nz, 0.5, 0.3), 0.9)
         k.paint("dark_ear_backs", (0.15, 0.11, 0.08), L.ear_backs(s, nz))
     k.paint("tail_tuft", (0.12, 0.08, 0.06) if not white else (0.75, 0.62, 0.45), L.tail_tip(s, nz, 0.12))
-    maned = breed == "lion_male" or breed == "white_lion" or (breed == "asiatic_lion" and rng.random() < 0.6)
+    maned = breed in ("lion_male", "lion") or breed == "white_lion" or (breed == "asiatic_lion" and rng.random() < 0.6)
     if maned:
         w = s.from_vertices(gf.mane_weight(s.t))
         e = L.edge_noise(s, nz, 20.0, 3, 15.0)

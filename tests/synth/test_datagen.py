@@ -48,7 +48,7 @@ def _template():
                            dense_weights=lambda: w, digest="test-stick-rig")
 
 
-def _shape(species, rng, breed=None):
+def _shape(species, rng, breed=None, splits=None):
     t = _template()
     s = rng.uniform(0.8, 1.2)
     return SimpleNamespace(species=species, breed=breed, coeffs=np.array([s, rng.normal()]),
@@ -88,7 +88,7 @@ def fake_parts(render=_render, delay: float = 0.0) -> Parts:
         return render(*a)
 
     return Parts(template=_template, breeds=lambda: BREEDS, sample_shape=_shape, coat_texture=_texture,
-                 groom=_groom, sample_camera=lambda pts, seed: _Cam(seed, tuple(pts.mean(0).round(4))),
+                 groom=_groom, sample_camera=lambda pts, seed, head=None: _Cam(seed, tuple(pts.mean(0).round(4))),
                  sample_lighting=lambda seed: {"seed": seed}, render=_slow_render if delay else render,
                  strands=lambda points, colors, widths: (points, colors, widths))
 
