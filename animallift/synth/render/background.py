@@ -43,7 +43,8 @@ class BackgroundConfig:
     of user photos (used by the "photo" kind with probability user_photo_prob)."""
 
     kinds: tuple[str, ...] = KINDS
-    weights: tuple[float, ...] = (0.5, 0.15, 0.2, 0.15)
+    weights: tuple[float, ...] = (0.7, 0.1, 0.2, 0.0)
+    """ground scenes dominate (animals are photographed outdoors and on floors); the abstract noise kind is off"""
     photo_dir: str | None = None
     user_photo_prob: float = 0.7
 

@@ -35,6 +35,8 @@ class Camera:
     fov_deg: float = 40.0
     target: tuple[float, float, float] = (0.0, 0.0, 0.4)
     roll_deg: float = 0.0
+    framing: str = "full"
+    """how the shot was composed (:data:`FRAMINGS`; metadata only, the geometry above says it all)"""
 
     # ---- geometry -------------------------------------------------------------------------------------------
     @property
@@ -100,7 +102,8 @@ class Camera:
     @classmethod
     def from_dict(cls, d: dict) -> "Camera":
         keys = ("azimuth_deg", "elevation_deg", "distance", "fov_deg", "roll_deg")
-        return cls(**{k: float(d[k]) for k in keys if k in d}, target=tuple(float(v) for v in d["target"]))
+        return cls(**{k: float(d[k]) for k in keys if k in d}, target=tuple(float(v) for v in d["target"]),
+                   framing=str(d.get("framing", "full")))
 
 
 @functools.lru_cache(maxsize=4)
@@ -183,6 +186,98 @@ def sample_camera(points: np.ndarray, seed: int, config: CameraSamplerConfig = C
         el = max(cam.elevation_deg, math.degrees(math.asin(min(1.0, need))) + 0.5)
         cam = fit_distance(points, replace(cam, elevation_deg=el), fill)
     return cam
+
+
+FRAMINGS: tuple[str, ...] = ("full", "three_quarter", "head")
+
+
+@dataclass(frozen=True)
+class PhotoFramingConfig:
+    """How people photograph animals (the devset and ImageNet): mostly from the front half, the animal filling
+    the frame, often partly cut off, sometimes a head portrait. Uniform in each interval."""
+
+    weights: tuple[float, float, float] = (0.45, 0.35, 0.20)
+    """share of each :data:`FRAMINGS` kind"""
+    front_share: float = 0.8
+    """share of cameras within ``front_azimuth_deg`` of the animal's front (the face visible)"""
+    front_azimuth_deg: float = 115.0
+    elevation_deg: tuple[float, float] = (-4.0, 30.0)
+    fov_deg: tuple[float, float] = (24.0, 55.0)
+    full_fill: tuple[float, float] = (0.78, 1.0)
+    """full body: projected extent (larger side, from the image centre) as a fraction of the half-image"""
+    cut_toward_head: tuple[float, float] = (0.0, 0.8)
+    """three-quarter: the framed part starts this fraction of the centre→head distance behind the
+    mid-point between body centre and tail end (0: about the hips; larger: chest and head only)"""
+    head_fill: tuple[float, float] = (0.5, 0.85)
+    """head portrait: extent of the head (incl. ears) as a fraction of the half-image"""
+    roll_deg: float = 4.0
+    min_eye_height: float = 0.1
+
+
+def sample_photo_camera(points: np.ndarray, seed: int, head: np.ndarray | None = None,
+                        config: PhotoFramingConfig = PhotoFramingConfig()) -> Camera:
+    """Random photo-like camera: full body, three-quarter (partly cut off) or head portrait; seeded.
+
+    points [...,3]: the whole animal (vertices and strand points); head [H,3]: its head points (face, muzzle,
+    ears; None: full-body shots only). Canonical frame, metres."""
+    rng = np.random.default_rng(seed)
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    centre, radius = _bounds(pts)
+    kind = FRAMINGS[int(rng.choice(3, p=np.asarray(config.weights) / sum(config.weights)))]
+    if head is None or len(head) == 0:
+        kind = "full"
+    front = rng.uniform() < config.front_share or kind == "head"
+    az = float(rng.uniform(-config.front_azimuth_deg, config.front_azimuth_deg)) if front \
+        else float(rng.uniform(0.0, 360.0))
+    if kind == "head":
+        az = float(np.clip(az, -80.0, 80.0))
+    # the animal faces its own +X: its yaw comes from the body axis (root orientation of the pose)
+    az = (az + _heading_deg(pts, head)) % 360.0
+    el = float(rng.uniform(*config.elevation_deg))
+    fov = float(rng.uniform(*config.fov_deg))
+    roll = float(rng.uniform(-config.roll_deg, config.roll_deg))
+    if kind == "full":
+        fill, frame_pts = float(rng.uniform(*config.full_fill)), pts
+        target = centre + rng.normal(size=3) * 0.05 * radius
+    elif kind == "three_quarter":
+        # the front of the animal (head, chest, forelegs) fills the frame; the rear runs out of it
+        hc = np.asarray(head, dtype=np.float64).mean(0)
+        axis = hc - centre
+        span = float(np.linalg.norm(axis)) + 1e-9
+        along = (pts - centre) @ (axis / span)
+        frame_pts = pts[along >= float(rng.uniform(*config.cut_toward_head)) * span - 0.5 * span]
+        fill = float(rng.uniform(*config.full_fill))
+        fc, fr = _bounds(frame_pts)
+        target = fc + rng.normal(size=3) * 0.05 * fr
+    else:
+        hp = np.asarray(head, dtype=np.float64)
+        fill, frame_pts = float(rng.uniform(*config.head_fill)), hp
+        hc, hr = _bounds(hp)
+        target = hc + rng.normal(size=3) * 0.1 * hr + np.array([0.0, 0.0, -0.25 * hr])
+    cam = Camera(az, el, framing_distance(radius, fov, fill), fov, tuple(float(v) for v in target), roll, kind)
+    cam = fit_distance(frame_pts, cam, fill)
+    for _ in range(4):  # raise the elevation until the eye clears the ground
+        if cam.eye[2] >= config.min_eye_height - 1e-9:
+            break
+        need = (config.min_eye_height - cam.target[2]) / cam.distance
+        el = max(cam.elevation_deg, math.degrees(math.asin(min(1.0, need))) + 0.5)
+        cam = fit_distance(frame_pts, replace(cam, elevation_deg=el), fill)
+    if kind != "full":  # the eye must not sit inside the animal: keep it outside the bounding sphere's core
+        near = float(np.min(np.linalg.norm(pts[:: max(1, len(pts) // 4096)] - cam.eye, axis=1)))
+        if near < 0.05:
+            cam = replace(cam, distance=cam.distance + 0.05 - near)
+    return cam
+
+
+def _heading_deg(pts: np.ndarray, head: np.ndarray | None) -> float:
+    """Azimuth (degrees, from +X towards +Y) of the direction body centre → head in the ground plane (0 when
+    unknown): a posed animal may be turned by its root orientation."""
+    if head is None or len(head) == 0:
+        return 0.0
+    d = np.asarray(head, dtype=np.float64).mean(0) - pts.mean(0)
+    if math.hypot(d[0], d[1]) < 1e-6:
+        return 0.0
+    return math.degrees(math.atan2(d[1], d[0]))
 
 
 def turntable_cameras(points: np.ndarray, elevation_deg: float = TURNTABLE_ELEVATION,

@@ -14,8 +14,8 @@ from .background import Background, BackgroundConfig, make_background
 from .camera import Camera, turntable_cameras
 from .raster import downsample, interpolate, rasterize, sample_texture, vertex_normals
 from .scene import RenderConfig, RenderResult, Strands
-from .shading import (LightView, Lighting, linear_to_srgb, sample_lighting, shade_lambert, srgb_to_linear,
-                      tonemap)
+from .shading import (LightView, Lighting, _gaussian_blur, linear_to_srgb, sample_lighting, shade_lambert,
+                      srgb_to_linear, tonemap)
 from .strands import render_strands
 
 __all__ = ["render", "render_turntable", "sample_lighting", "turntable_lighting"]
@@ -82,11 +82,17 @@ def render(vertices, faces, uv, uv_faces, texture, strands: Strands | None, came
     key_vis = torch.zeros(mesh_mask.shape)
     key_vis[mesh_mask] = key.visibility(pos[mesh_mask], light.shadow_softness, bias=2.0 * texel)
     mesh_rgb = shade_lambert(albedo, nrm, key_vis, light)
+    if config.ao_strength > 0:
+        mesh_rgb = mesh_rgb * _ambient_occlusion(frags.depth, mesh_mask, radius, config)[..., None]
+    post = np.random.default_rng([int(seed) & 0x7FFFFFFF, 7])  # per-render photo effects (DOF, JPEG)
 
     # --- background with the animal's ground shadow ---
     bg = _background(background, camera, big, seed)
     bg_rgb = bg.image * _ground_shadow(camera, big, key, v, s_pts, light, centre, radius, config)[..., None] \
         if bg.ground.max() > 0 else bg.image
+    sigma = float(post.uniform(*config.dof_blur_px)) * ssaa
+    if sigma > 0.3:  # depth of field: the background is out of focus (the animal is what the camera focused on)
+        bg_rgb = torch.stack([_gaussian_blur(bg_rgb[..., k], sigma) for k in range(3)], dim=-1)
 
     base = torch.where(mesh_mask[..., None], mesh_rgb, bg_rgb)
     mask = mesh_mask.to(torch.float32)
@@ -102,9 +108,40 @@ def render(vertices, faces, uv, uv_faces, texture, strands: Strands | None, came
     if config.grain > 0:
         g = torch.Generator().manual_seed(int(seed) & 0x7FFFFFFF)
         rgb = (rgb + config.grain * torch.randn(rgb.shape, generator=g)).clamp(0, 1)
+    q_lo, q_hi = config.jpeg_quality
+    if q_hi > 0:
+        rgb = _jpeg(rgb, int(post.integers(q_lo, q_hi + 1)))
     depth = frags.depth.reshape(res, ssaa, res, ssaa).amin(dim=(1, 3))
     return RenderResult(rgb.numpy().astype(np.float32), downsample(mask, ssaa).numpy().astype(np.float32),
                         depth.numpy().astype(np.float32))
+
+
+def _ambient_occlusion(depth: torch.Tensor, mask: torch.Tensor, radius: float, config: RenderConfig) -> torch.Tensor:
+    """Screen-space ambient occlusion [H,W] in (0,1]: a mesh pixel deeper than the mean depth of the mesh around
+    it (crotches, armpits, between the legs, the far side of the neck) is darkened; a depth step of about a tenth
+    of the animal's radius gives ≈ full strength. Background pixels count as the local mesh depth."""
+    h = depth.shape[0]
+    m = mask.to(torch.float32)
+    d = torch.where(mask, depth, torch.zeros_like(depth))
+    sig = max(1.0, config.ao_radius * h)
+    wsum = _gaussian_blur(m, sig).clamp(min=1e-6)
+    mean = _gaussian_blur(d, sig) / wsum
+    occl = ((d - mean) / (0.1 * radius)).clamp(0, 1) * m
+    return 1.0 - config.ao_strength * occl * wsum.clamp(0, 1)
+
+
+def _jpeg(rgb: torch.Tensor, quality: int) -> torch.Tensor:
+    """JPEG round trip of an sRGB image [H,W,3] in [0,1] (block artefacts and chroma loss of real photos)."""
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    u8 = (rgb.clamp(0, 1) * 255.0 + 0.5).to(torch.uint8).numpy()
+    Image.fromarray(u8).save(buf, format="JPEG", quality=int(quality))
+    buf.seek(0)
+    back = np.asarray(Image.open(buf).convert("RGB"), dtype=np.float32) / 255.0
+    return torch.from_numpy(back)
 
 
 def _nearest_vertex_normals(v: torch.Tensor, vn: torch.Tensor, roots: torch.Tensor) -> torch.Tensor:

@@ -62,6 +62,14 @@ class RenderConfig:
     grain: float = 0.008
     contact_height: float = 0.12
     """metres: geometry this close to the ground casts the dark contact shadow"""
+    ao_strength: float = 0.55
+    """screen-space ambient occlusion of the mesh: how dark a pixel deeper than its surroundings gets (0 = off)"""
+    ao_radius: float = 0.04
+    """fraction of the image over which the AO compares depths"""
+    dof_blur_px: tuple[float, float] = (0.0, 0.0)
+    """background blur (depth of field), Gaussian sigma in output pixels, drawn per render from the seed"""
+    jpeg_quality: tuple[int, int] = (0, 0)
+    """JPEG round trip of the final image, quality drawn per render from the seed ((0, 0) = none)"""
     strand: StrandRaster = field(default_factory=StrandRaster)
     hair: HairShading = field(default_factory=HairShading)
 

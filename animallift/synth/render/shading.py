@@ -60,7 +60,7 @@ def sample_lighting(seed: int) -> Lighting:
         ambient=float(rng.uniform(0.4, 0.7) * (1 + 0.6 * overcast)),
         shadow_softness=float(1.0 + 5.0 * overcast + rng.uniform(0, 1.5)),
         ground_shadow=float(rng.uniform(0.45, 0.8) * (1 - 0.5 * overcast)),
-        contact=float(rng.uniform(0.45, 0.75)), exposure=float(rng.uniform(0.85, 1.15)))
+        contact=float(rng.uniform(0.45, 0.75)), exposure=float(np.exp(rng.uniform(-0.35, 0.3))))
 
 
 # ---- colour -----------------------------------------------------------------------------------------------------

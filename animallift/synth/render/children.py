@@ -1,0 +1,92 @@
+"""Child strands for the render: interpolated from the guide strands with the density map (the paper's rule).
+
+A groom stores one guide per fur cell; a real coat has far more hairs. Each guide gets children in proportion to
+its density (child strands per guide, ``Groom.density``), scaled so the whole coat uses ``budget`` children.
+A child of guide i sits between i and one of its nearest guides j (weight w ~ U(0, 0.5)): its root and its shape
+(root-relative offsets) are the w-blend of the two guides, its length is jittered, and **clumping** pulls its
+points towards its own guide's strand with weight ``clump · s^γ`` (s = arc parameter 0 → 1), so children gather
+into tufts around their guide at the tips while the roots stay spread over the skin. Colours follow the guides
+(per-point root → tip colours blend the same way), slightly varied per child.
+
+All arrays are in the canonical frame, metres; the points are *posed* guides (children are made after posing, so
+every child rides the same rigid root frame as its guides).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ChildConfig:
+    """How many children and how they clump."""
+
+    budget: int = 40000
+    """total child strands per render (allocated ∝ density); 0 = guides only"""
+    neighbours: int = 4
+    """guides a child may interpolate towards (its own guide's nearest neighbours)"""
+    spread: float = 0.5
+    """largest interpolation weight towards the neighbour guide"""
+    clump: float = 0.55
+    """pull towards the own guide at the tip (0 = none, 1 = tips meet the guide's tip)"""
+    clump_power: float = 1.5
+    length_jitter: tuple[float, float] = (0.7, 1.05)
+    color_jitter: float = 0.06
+    """relative brightness variation per child"""
+    points: int = 8
+    """points per child strand (the guides' points are subsampled; fewer points, same fragments)"""
+
+
+def _subsample(p: int, k: int) -> np.ndarray:
+    return np.unique(np.round(np.linspace(0, p - 1, min(k, p))).astype(np.int64))
+
+
+def child_strands(points: np.ndarray, colors: np.ndarray, density: np.ndarray, rng: np.random.Generator,
+                  config: ChildConfig = ChildConfig()) -> tuple[np.ndarray, np.ndarray]:
+    """Children of posed guides.
+
+    points float [M,P,3] (point 0 = root); colors float [M,3] or [M,P,3] sRGB; density float [M] (≥ 0, child
+    strands per guide, any scale: only ratios matter). Returns (points float32 [C,Pc,3], colors float32 [C,Pc,3])
+    with Pc = min(config.points, P), or empty arrays when the budget is 0. Deterministic given ``rng``."""
+    from scipy.spatial import cKDTree
+
+    pts = np.asarray(points, dtype=np.float32)
+    m, p, _ = pts.shape
+    idx = _subsample(p, config.points)
+    pc = len(idx)
+    col = np.asarray(colors, dtype=np.float32)
+    col = np.broadcast_to(col[:, None, :], (m, p, 3)) if col.ndim == 2 else col
+    if config.budget <= 0 or m < 2:
+        return np.zeros((0, pc, 3), np.float32), np.zeros((0, pc, 3), np.float32)
+    dens = np.clip(np.asarray(density, dtype=np.float64), 0.0, None)
+    if dens.sum() <= 0:
+        dens = np.ones(m)
+    expected = dens / dens.sum() * config.budget
+    counts = np.floor(expected).astype(np.int64)
+    counts += rng.random(m) < (expected - counts)  # stochastic rounding keeps the total ≈ budget
+    parent = np.repeat(np.arange(m), counts)
+    c = len(parent)
+    if c == 0:
+        return np.zeros((0, pc, 3), np.float32), np.zeros((0, pc, 3), np.float32)
+    roots = pts[:, 0].astype(np.float64)
+    k = min(config.neighbours + 1, m)
+    _, nn = cKDTree(roots).query(roots, k=k)
+    nn = np.asarray(nn).reshape(m, k)[:, 1:] if k > 1 else np.asarray(nn).reshape(m, 1)
+    other = nn[parent, rng.integers(0, nn.shape[1], c)]
+    w = rng.uniform(0.0, config.spread, c).astype(np.float32)[:, None, None]
+
+    g = pts[:, idx]                                   # guides at the child's points [M,Pc,3]
+    off_i = g[parent] - g[parent, :1]
+    off_j = g[other] - g[other, :1]
+    root = (1 - w[:, 0]) * g[parent, 0] + w[:, 0] * g[other, 0]
+    shape = (1 - w) * off_i + w * off_j
+    shape *= rng.uniform(*config.length_jitter, c).astype(np.float32)[:, None, None]
+    child = root[:, None] + shape
+    s = np.linspace(0.0, 1.0, pc, dtype=np.float32)[None, :, None]
+    pull = config.clump * s ** config.clump_power
+    child = child + pull * (g[parent] - child)        # clumping towards the own guide's strand
+    cc = col[:, idx]
+    ccol = (1 - w) * cc[parent] + w * cc[other]
+    ccol = ccol * (1.0 + config.color_jitter * rng.standard_normal(c).astype(np.float32))[:, None, None]
+    return child.astype(np.float32), np.clip(ccol, 0.0, 1.0).astype(np.float32)
