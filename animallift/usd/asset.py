@@ -23,7 +23,8 @@ from animallift.usd.curves import write_curves
 from animallift.usd.frame import points_to_usd
 from animallift.usd.material import bind_material, write_material
 from animallift.usd.mesh import vertex_normals, write_mesh
-from animallift.usd.skel import define_skel_root, write_animation, write_skeleton
+from animallift.fur.root_color import root_colors_linear
+from animallift.usd.skel import define_skel_root, write_animation, write_clips, write_skeleton
 
 FORMATS = (".usdc", ".usda", ".usdz")
 ROOT = "/Animal"
@@ -65,13 +66,40 @@ def _stage_texture(texture: np.ndarray | str | Path, folder: Path, rel: str) -> 
     return dest
 
 
+def _texture_array(texture: np.ndarray | str | Path) -> np.ndarray:
+    """The albedo as an sRGB-encoded float array [H,W,3] (a file is read, an array passed through)."""
+    if isinstance(texture, (str, Path)):
+        from animallift.imaging import load_image
+
+        return load_image(texture).rgb
+    return np.asarray(texture)
+
+
+def _build_clips(clips: Sequence, vertices, joints, skin_indices, skin_weights, *, fps: float, seed: int,
+                 species: str) -> list:
+    """Clip objects for ``clips`` (Clip objects pass through; names are generated for this body)."""
+    from animallift.anim.clips import Clip, make_clip
+    from animallift.anim.rig import Rig
+
+    rig = None
+    out = []
+    for c in clips:
+        if isinstance(c, Clip):
+            out.append(c)
+            continue
+        rig = rig or Rig.from_sparse(vertices, joints, skin_indices, skin_weights)
+        out.append(make_clip(str(c), rig, fps=fps, seed=seed, species=species))
+    return out
+
+
 def write_asset(path: str | Path, *, vertices: np.ndarray, faces: np.ndarray, uv: np.ndarray, uv_faces: np.ndarray,
                 joints: np.ndarray, skin_indices: np.ndarray, skin_weights: np.ndarray,
                 texture: np.ndarray | str | Path, normals: np.ndarray | None = None,
                 parents: Sequence[int] = PARENTS, joint_names: Sequence[str] = JOINT_NAMES,
                 strands: Strands | None = None, root_skin: tuple[np.ndarray, np.ndarray] | None = None,
                 pose: np.ndarray | None = None, trans: np.ndarray | None = None, fps: float = 24.0,
-                up_axis: str = "Y", custom_data: dict | None = None) -> WrittenAsset:
+                up_axis: str = "Y", custom_data: dict | None = None, clips: Sequence = (),
+                clip_seed: int = 0) -> WrittenAsset:
     """Write a rigged, textured, furred animal to ``path`` (.usdc default, .usda, .usdz by suffix).
 
     vertices float [N,3], normals float [N,3] (computed when None), joints float [J,3]: canonical frame, metres,
@@ -82,7 +110,14 @@ def write_asset(path: str | Path, *, vertices: np.ndarray, faces: np.ndarray, uv
     pose float [T,J,3] (or [J,3]) axis-angle + trans [T,3]: an optional SkelAnimation (frames 1..T at ``fps``).
     custom_data: {key: str | float | {str: float}} written as ``animallift:<key>`` customData on the SkelRoot
     (e.g. the predicted species), where DCC users see it in the prim's metadata.
+    clips: motion clips — :class:`animallift.anim.clips.Clip` objects or clip names (generated here for this
+    body at ``fps`` with ``clip_seed`` and the species in ``custom_data``), written as SkelAnimations switched by
+    the ``clip`` variant set (the first is bound); exclusive with ``pose``.
+    Each strand's ``displayColor`` is the written texture file at its root
+    (:func:`animallift.fur.root_color.root_colors_linear`), so it matches what every DCC samples.
     """
+    if pose is not None and len(clips):
+        raise ValueError("give either pose (one animation) or clips, not both")
     path = _resolve_path(path)
     fmt = path.suffix.lower()
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -103,6 +138,10 @@ def write_asset(path: str | Path, *, vertices: np.ndarray, faces: np.ndarray, uv
         if pose is not None:
             write_animation(stage, skel, f"{ROOT}/Skel/Anim", joints=joints, parents=parents, pose=pose,
                             trans=trans, up_axis=up_axis, fps=fps)
+        if len(clips):
+            built = _build_clips(clips, vertices, joints, skin_indices, skin_weights, fps=fps, seed=clip_seed,
+                                 species=str((custom_data or {}).get("species", "dog")))
+            write_clips(stage, root.GetPrim(), skel, built, joints=joints, parents=parents, up_axis=up_axis)
 
         if normals is None:
             normals = vertex_normals(vertices, faces)
@@ -121,7 +160,8 @@ def write_asset(path: str | Path, *, vertices: np.ndarray, faces: np.ndarray, uv
             fur_pts = points_to_usd(strands.points, up_axis)
             idx, w = root_skin if root_skin is not None else (None, None)
             fur = write_curves(stage, f"{ROOT}/Fur", points=fur_pts, widths=strands.widths, root_uv=strands.root_uv,
-                         child_count=strands.child_count, skel=skel if root_skin is not None else None,
+                         child_count=strands.child_count, colors=root_colors_linear(_texture_array(tex_tmp), strands.root_uv),
+                         skel=skel if root_skin is not None else None,
                          skin_indices=idx, skin_weights=w)
             fur_lo, fur_hi = np.asarray(fur.GetExtentAttr().Get(), dtype=np.float32)
             lo, hi = np.minimum(lo, fur_lo), np.maximum(hi, fur_hi)

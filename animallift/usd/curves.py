@@ -2,7 +2,9 @@
 
 Linear + nonperiodic + vertex widths is the only combination Blender, Maya and Hydra read alike. Root UV is
 written twice, as ``primvars:st`` and ``primvars:surface_uv_coordinate`` (Blender's native hair attribute),
-both uniform (one per curve); ``primvars:child_count`` is uniform int. Arrays go through
+both uniform (one per curve); ``primvars:child_count`` is uniform int; ``primvars:displayColor`` (uniform,
+linear RGB) is the coat colour at each root; ``primvars:rest`` (vertex) repeats the rest-pose points for
+Houdini's Guide Deform (usd-dcc.md §3), which must survive skinning of ``points``. Arrays go through
 ``Vt.*Array.FromNumpy`` (perf-facts.md §4: 250k × 64 points in ~0.6 s against ~27 s for a Python loop).
 """
 from __future__ import annotations
@@ -24,12 +26,13 @@ def column_max(a: np.ndarray) -> np.ndarray:
 
 
 def write_curves(stage: Usd.Stage, path: str, *, points: np.ndarray, widths: np.ndarray, root_uv: np.ndarray,
-                 child_count: np.ndarray, skel: UsdSkel.Skeleton | None = None,
+                 child_count: np.ndarray, colors: np.ndarray | None = None, skel: UsdSkel.Skeleton | None = None,
                  skin_indices: np.ndarray | None = None, skin_weights: np.ndarray | None = None) -> UsdGeom.BasisCurves:
     """Write M guide strands of P points each.
 
     ``points`` float [M,P,3] (USD frame, metres; point 0 the root, on the skin); ``widths`` float [M,P] or [P]
     (metres, one per point: vertex interpolation); ``root_uv`` float [M,2]; ``child_count`` int [M];
+    ``colors`` float [M,3] linear RGB per strand (``primvars:displayColor``, uniform), or None;
     ``skin_indices``/``skin_weights`` [M,K] per *strand*: every point of strand m gets strand m's influences
     (rigid per strand), so UsdSkel-aware tools (Hydra, Solaris, BakeSkinning) carry the fur with the body.
     """
@@ -60,6 +63,13 @@ def write_curves(stage: Usd.Stage, path: str, *, points: np.ndarray, widths: np.
         pv.CreatePrimvar(name, Sdf.ValueTypeNames.TexCoord2fArray, UsdGeom.Tokens.uniform).Set(uv)
     pv.CreatePrimvar("child_count", Sdf.ValueTypeNames.IntArray, UsdGeom.Tokens.uniform).Set(
         Vt.IntArray.FromNumpy(np.ascontiguousarray(child_count, np.int32)))
+    pv.CreatePrimvar("rest", Sdf.ValueTypeNames.Point3fArray, UsdGeom.Tokens.vertex).Set(
+        Vt.Vec3fArray.FromNumpy(flat))
+    if colors is not None:
+        colors = np.ascontiguousarray(colors, dtype=np.float32)
+        if colors.shape != (m, 3):
+            raise ValueError(f"colors {colors.shape} must be [{m}, 3]")
+        curves.CreateDisplayColorPrimvar(UsdGeom.Tokens.uniform).Set(Vt.Vec3fArray.FromNumpy(colors))
     if skel is not None:
         if skin_indices is None or skin_weights is None:
             raise ValueError("skinned fur needs per-strand skin_indices and skin_weights")

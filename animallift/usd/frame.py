@@ -56,3 +56,15 @@ def transforms_to_usd_rows(mats: np.ndarray, up_axis: str = "Y") -> np.ndarray:
     c4[:3, :3] = canonical_to_usd(up_axis)
     usd = np.einsum("ij,...jk,lk->...il", c4, m, c4)
     return np.ascontiguousarray(np.swapaxes(usd, -1, -2))
+
+
+def points_from_usd(points: np.ndarray, up_axis: str = "Y") -> np.ndarray:
+    """Inverse of :func:`points_to_usd`: USD-frame points/directions [..., 3] → float64 canonical."""
+    c = canonical_to_usd(up_axis)
+    return np.asarray(points, dtype=np.float64) @ c          # Cᵀ·p for row vectors is p·C
+
+
+def rotations_from_usd(rots: np.ndarray, up_axis: str = "Y") -> np.ndarray:
+    """Inverse of :func:`rotations_to_usd`: USD-frame rotation matrices [..., 3, 3] → canonical (Cᵀ·R·C)."""
+    c = canonical_to_usd(up_axis)
+    return np.einsum("ji,...jk,kl->...il", c, np.asarray(rots, dtype=np.float64), c)

@@ -65,13 +65,14 @@ def write_skeleton(stage: Usd.Stage, path: str, *, joints_usd: np.ndarray, paren
 
 def write_animation(stage: Usd.Stage, skel: UsdSkel.Skeleton, path: str, *, joints: np.ndarray,
                     parents: Sequence[int], pose: np.ndarray, trans: np.ndarray | None = None,
-                    up_axis: str = "Y", fps: float = 24.0, start_frame: int = 1) -> UsdSkel.Animation:
+                    up_axis: str = "Y", fps: float = 24.0, start_frame: int = 1, bind: bool = True) -> UsdSkel.Animation:
     """SkelAnimation from SMAL-format poses; frame t of ``pose`` is time code ``start_frame + t``.
 
     ``joints`` float [J,3] rest joint positions (canonical, metres); ``pose`` float [T,J,3] axis-angle, or
     [J,3] for a single posed frame (canonical; row 0 global); ``trans`` float [T,3] or [3] global translation
     (canonical, metres). Same semantics as :func:`animallift.canon.lbs.lbs_np`, so UsdSkel skinning of the
-    exported asset reproduces ``lbs_np`` in the USD frame.
+    exported asset reproduces ``lbs_np`` in the USD frame. ``bind=False`` leaves ``skel:animationSource`` and the
+    stage's time range to the caller (:func:`write_clips` binds through a variant set).
     """
     from scipy.spatial.transform import Rotation
 
@@ -98,12 +99,60 @@ def write_animation(stage: Usd.Stage, skel: UsdSkel.Skeleton, path: str, *, join
         code = Usd.TimeCode(start_frame + t)
         t_attr.Set(Vt.Vec3fArray.FromNumpy(local_t[t].astype(np.float32)), code)
         r_attr.Set(Vt.QuatfArray.FromNumpy(quats[t].astype(np.float32)), code)
+    if not bind:
+        return anim
     UsdSkel.BindingAPI(skel.GetPrim()).CreateAnimationSourceRel().SetTargets([anim.GetPath()])
     stage.SetStartTimeCode(start_frame)
     stage.SetEndTimeCode(start_frame + n_frames - 1)
     stage.SetTimeCodesPerSecond(fps)
     stage.SetFramesPerSecond(fps)
     return anim
+
+
+CLIP_VARIANT_SET = "clip"
+
+
+def write_clips(stage: Usd.Stage, root: Usd.Prim, skel: UsdSkel.Skeleton, clips, *, joints: np.ndarray,
+                parents: Sequence[int], up_axis: str = "Y") -> list[UsdSkel.Animation]:
+    """Every clip (:class:`animallift.anim.clips.Clip`) as a SkelAnimation ``<Skel>/<clip name>``; a variant set
+    ``clip`` on ``root`` (the SkelRoot) binds one of them as ``skel:animationSource`` (the first by default).
+
+    Each animation starts at time code 1; the stage's range covers the longest clip and its fps is the clips'
+    (all clips must share one fps). The clip's fps, frame count, loop flag, source and seed go into the
+    animation prim's customData (``animallift:*``) so readers can rebuild the :class:`Clip`.
+    """
+    clips = list(clips)
+    if not clips:
+        return []
+    names = [c.name for c in clips]
+    if len(set(names)) != len(names):
+        raise ValueError(f"clip names must be unique, got {names}")
+    fps = {float(c.fps) for c in clips}
+    if len(fps) != 1:
+        raise ValueError(f"all clips in one asset must share one fps, got {sorted(fps)}")
+    anims = []
+    for order, c in enumerate(clips):
+        anim = write_animation(stage, skel, f"{skel.GetPath()}/{c.name}", joints=joints, parents=parents,
+                               pose=c.pose, trans=c.trans, up_axis=up_axis, fps=c.fps, bind=False)
+        prim = anim.GetPrim()
+        for key, value in (("fps", float(c.fps)), ("frames", int(c.frames)), ("loop", bool(c.loop)),
+                           ("source", str(c.source)), ("order", order)):
+            prim.SetCustomDataByKey(f"animallift:{key}", value)
+        if c.seed is not None:
+            prim.SetCustomDataByKey("animallift:seed", int(c.seed))
+        anims.append(anim)
+    vset = root.GetVariantSets().AddVariantSet(CLIP_VARIANT_SET)
+    for c, anim in zip(clips, anims):
+        vset.AddVariant(c.name)
+        vset.SetVariantSelection(c.name)
+        with vset.GetVariantEditContext():
+            UsdSkel.BindingAPI(skel.GetPrim()).CreateAnimationSourceRel().SetTargets([anim.GetPath()])
+    vset.SetVariantSelection(clips[0].name)
+    stage.SetStartTimeCode(1)
+    stage.SetEndTimeCode(max(c.frames for c in clips))
+    stage.SetTimeCodesPerSecond(clips[0].fps)
+    stage.SetFramesPerSecond(clips[0].fps)
+    return anims
 
 
 def normalise_weights(weights: np.ndarray) -> np.ndarray:

@@ -1,0 +1,49 @@
+"""``pipeline animate ASSET_DIR --clip NAME``: a new asset dir whose USD carries procedural motion clips."""
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def register(sub) -> None:
+    p = sub.add_parser("animate", help="add motion clips (walk, trot, gallop, idle, sit-down, lie-down) to an asset",
+                       description="Write a new asset dir whose animal.usdc has one UsdSkelAnimation per clip, "
+                                   "bound to the skeleton (skel:animationSource; the `clip` variant set switches "
+                                   "between several). `--clip list` lists the clips.")
+    p.add_argument("asset", metavar="ASSET_DIR", help="an OUT/<stem>/ dir written by `pipeline run`")
+    p.add_argument("--clip", action="append", required=True, metavar="NAME",
+                   help="clip to add (repeatable; the first is bound), or `list`")
+    p.add_argument("--seconds", type=float, default=None, metavar="S",
+                   help="clip length (loopable clips round to whole cycles; default per clip)")
+    p.add_argument("--fps", type=float, default=24.0, metavar="F", help="frames per second (default 24)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the clip's random choices (default 0)")
+    p.add_argument("-o", "--out", type=Path, default=None, metavar="OUT_DIR",
+                   help="output asset dir (default: ASSET_DIR_<clip>)")
+    p.set_defaults(func=main)
+
+
+def main(args) -> int:
+    from animallift.anim.clips import CLIP_NAMES, DEFAULT_SECONDS, DESCRIPTIONS, clip_name, make_clip
+
+    if any(c.strip().lower() == "list" for c in args.clip):
+        for name in CLIP_NAMES:
+            print(f"{name:<9} {DEFAULT_SECONDS[name]:4.2f} s  {DESCRIPTIONS[name]}")
+        return 0
+    import time
+
+    from animallift.anim.rig import Rig
+    from animallift.usd.asset_dir import default_out, open_asset_dir, write_asset_dir
+
+    names = [clip_name(c) for c in args.clip]
+    t0 = time.perf_counter()
+    asset = open_asset_dir(args.asset)
+    rig = Rig.from_sparse(asset.vertices, asset.joints, asset.skin_indices, asset.skin_weights)
+    clips = [make_clip(n, rig, seconds=args.seconds, fps=args.fps, seed=args.seed, species=asset.species)
+             for n in dict.fromkeys(names)]
+    out = args.out or default_out(args.asset, "_".join(dict.fromkeys(names)))
+    layer = write_asset_dir(asset, out, source_dir=args.asset, copy_preview=True,
+                            provenance={"command": "animate", "clips": [c.name for c in clips], "fps": args.fps,
+                                        "seconds": args.seconds, "seed": args.seed}, clips=clips)
+    for c in clips:
+        print(f"  {c.name:<9} {c.frames:4d} frames at {c.fps:g} fps{' (loop)' if c.loop else ''}")
+    print(f"wrote {layer} ({time.perf_counter() - t0:.1f} s)")
+    return 0

@@ -1,0 +1,128 @@
+"""`pipeline animate` and `pipeline pose`: new asset dirs whose USD animation skins body and fur together
+(usd-core's UsdSkel.BakeSkinning is the reference), inputs untouched, bad pose files rejected in one line."""
+import json
+
+import numpy as np
+import pytest
+from pxr import Usd, UsdSkel
+
+from animallift.usd.skin_check import bake_and_measure
+from animallift.usd.validate import validate_asset
+
+from conftest import snapshot
+
+
+def _check_follow(layer, frames):
+    stage = Usd.Stage.Open(str(layer))
+    assert stage.GetStartTimeCode() == 1 and stage.GetEndTimeCode() == frames
+    assert stage.GetTimeCodesPerSecond() == 24
+    src = UsdSkel.BindingAPI(stage.GetPrimAtPath("/Animal/Skel")).GetAnimationSourceRel().GetTargets()
+    assert len(src) == 1 and stage.GetPrimAtPath(src[0]).IsA(UsdSkel.Animation)
+    assert validate_asset(layer, expect_targets=("Body", "Fur")) == []
+    check = bake_and_measure(layer)                        # the middle frame
+    assert check.time == float((1 + frames) // 2)
+    assert check.body_moved > 0.05                          # the body really moves
+    assert check.percentile(99) < 1e-3                      # fur roots stay on the skinned surface (1 mm)
+    return check
+
+
+def test_animate_walk(tmp_path, asset_dir, cli):
+    before = snapshot(asset_dir)
+    code, out, err = cli("animate", asset_dir, "--clip", "walk", "-o", tmp_path / "walk")
+    assert code == 0, err
+    layer = tmp_path / "walk" / "animal.usdc"
+    assert "48 frames" in out and layer.is_file()
+    check = _check_follow(layer, 48)
+    print(f"walk: body moved {check.body_moved:.3f} m, root distance p50 {check.percentile(50):.2e} "
+          f"p99 {check.percentile(99):.2e} max {check.root_distance.max():.2e} m")
+    assert snapshot(asset_dir) == before                    # the input is never touched
+    assert json.loads((tmp_path / "walk" / "provenance.json").read_text())["clips"] == ["walk"]
+    assert json.loads((tmp_path / "walk" / "asset.json").read_text())["species"] == "dog"
+    # same command → same bytes
+    assert cli("animate", asset_dir, "--clip", "walk", "-o", tmp_path / "again")[0] == 0
+    assert (tmp_path / "again" / "animal.usdc").read_bytes() == layer.read_bytes()
+
+
+def test_animate_several_clips_switch_by_variant(tmp_path, asset_dir, cli):
+    code, _, err = cli("animate", asset_dir, "--clip", "trot", "--clip", "sit-down", "--seconds", "1",
+                       "-o", tmp_path / "two")
+    assert code == 0, err
+    stage = Usd.Stage.Open(str(tmp_path / "two" / "animal.usdc"))
+    vset = stage.GetDefaultPrim().GetVariantSets().GetVariantSet("clip")
+    assert sorted(vset.GetVariantNames()) == ["sit_down", "trot"] and vset.GetVariantSelection() == "trot"
+    rel = UsdSkel.BindingAPI(stage.GetPrimAtPath("/Animal/Skel")).GetAnimationSourceRel()
+    assert [t.name for t in rel.GetTargets()] == ["trot"]
+    vset.SetVariantSelection("sit_down")
+    assert [t.name for t in rel.GetTargets()] == ["sit_down"]
+
+
+def test_animate_list_and_errors(tmp_path, asset_dir, cli):
+    code, out, _ = cli("animate", asset_dir, "--clip", "list")
+    assert code == 0 and all(n in out for n in ("walk", "trot", "gallop", "idle", "sit_down", "lie_down"))
+    code, _, err = cli("animate", asset_dir, "--clip", "moonwalk", "-o", tmp_path / "x")
+    assert code == 2 and "unknown clip 'moonwalk'" in err and not (tmp_path / "x").exists()
+    code, _, err = cli("animate", tmp_path / "nowhere", "--clip", "walk")
+    assert code == 2 and "does not exist" in err
+    code, _, err = cli("animate", asset_dir, "--clip", "walk", "-o", asset_dir)
+    assert code == 2 and "is the input asset dir" in err
+
+
+def test_pose_twelve_random_smal_poses(tmp_path, asset_dir, cli):
+    rng = np.random.default_rng(7)
+    poses = rng.normal(0.0, 0.3, (12, 35, 3)).astype(np.float32)
+    trans = rng.normal(0.0, 0.05, (12, 3)).astype(np.float32)
+    np.savez(tmp_path / "poses.npz", poses=poses, trans=trans)
+    code, out, err = cli("pose", asset_dir, "--smal", tmp_path / "poses.npz", "-o", tmp_path / "posed")
+    assert code == 0, err
+    layer = tmp_path / "posed" / "animal.usdc"
+    check = _check_follow(layer, 12)
+    print(f"12 random poses: body moved {check.body_moved:.3f} m, root distance p99 {check.percentile(99):.2e} m")
+    # the file's poses come back (rotation by rotation) from the layer
+    from scipy.spatial.transform import Rotation
+    from animallift.usd.read import read_asset
+    clip = read_asset(layer).clips[0]
+    assert clip.name == "poses" and clip.frames == 12
+    got = Rotation.from_rotvec(clip.pose.reshape(-1, 3)).as_matrix()
+    want = Rotation.from_rotvec(poses.reshape(-1, 3)).as_matrix()
+    assert np.abs(got - want).max() < 1e-5 and np.abs(clip.trans - trans).max() < 1e-6
+
+
+def test_pose_single_pose_and_rotation_matrices(tmp_path, asset_dir, cli):
+    from scipy.spatial.transform import Rotation
+    pose = np.zeros((35, 3), np.float32)
+    pose[25, 2] = 0.8                                        # Tail1 yaw
+    np.savez(tmp_path / "one.npz", poses=pose)
+    assert cli("pose", asset_dir, "--smal", tmp_path / "one.npz", "-o", tmp_path / "one")[0] == 0
+    mats = Rotation.from_rotvec(np.tile(pose, (2, 1, 1)).reshape(-1, 3)).as_matrix().reshape(2, 35, 3, 3)
+    np.savez(tmp_path / "mats.npz", poses=mats)
+    code, out, err = cli("pose", asset_dir, "--smal", tmp_path / "mats.npz", "--ground", "-o", tmp_path / "mats")
+    assert code == 0 and "2 frames" in out, err
+
+
+@pytest.mark.parametrize("arrays, message", [
+    ({"pose": np.zeros((35, 3))}, "no 'poses' array .found pose"),
+    ({"poses": np.zeros((4, 34, 3))}, r"shape \(4, 34, 3\), expected \[T,35,3\]"),
+    ({"poses": np.full((2, 35, 3), np.nan)}, "NaN or infinite"),
+    ({"poses": np.zeros((3, 35, 3)), "trans": np.zeros((2, 3))}, r"'trans' has shape \(2, 3\), expected \[3, 3\]"),
+    ({"poses": np.full((1, 35, 3), 90.0)}, "expected radians"),
+    ({"poses": np.full((1, 35, 3, 3), 2.0)}, "not rotation matrices"),
+])
+def test_pose_file_errors_are_one_line(tmp_path, asset_dir, cli, arrays, message):
+    np.savez(tmp_path / "bad.npz", **arrays)
+    code, _, err = cli("pose", asset_dir, "--smal", tmp_path / "bad.npz", "-o", tmp_path / "out")
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    import re
+    assert re.search(message, err), err
+    assert not (tmp_path / "out").exists()
+
+
+def test_pose_file_not_npz_or_pickled(tmp_path, asset_dir, cli):
+    (tmp_path / "p.json").write_text("{}")
+    code, _, err = cli("pose", asset_dir, "--smal", tmp_path / "p.json")
+    assert code == 2 and "must be an .npz" in err
+    np.savez(tmp_path / "obj.npz", poses=np.array([{"a": 1}], dtype=object))
+    code, _, err = cli("pose", asset_dir, "--smal", tmp_path / "obj.npz")
+    assert code == 2 and "pickled" in err
+    (tmp_path / "junk.npz").write_bytes(b"not a zip")
+    code, _, err = cli("pose", asset_dir, "--smal", tmp_path / "junk.npz")
+    assert code == 2 and "not a readable .npz" in err
