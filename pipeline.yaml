@@ -1,16 +1,24 @@
 # AnimalLift pipeline: photo -> rigged, textured, furred USD asset.
-# Each stage names its implementation (a registry name: animallift/stages/__init__.py), its inputs (other
-# stages or `image`) and its params (fields of the implementation's params dataclass; omitted = default).
-# Relative file params are relative to this file. Override any param per run with
-#   pipeline run IMG --set texture_flow.cfg_scale=2.0
+# Each stage names its implementation (a registry name: stages/__init__.py), its inputs (other stages or
+# `image`; a mapping {input: stage} binds an input to a differently named stage) and its params (fields of the
+# implementation's params dataclass; omitted = default). Relative file params are relative to this file.
+# Override any param per run with
+#   pipeline run IMG --set recognize.species=cat --set texture.res=1024
 # The model stages share one network through the &model anchor; set `checkpoint` there (or pass --set for
 # each model stage). With an empty checkpoint the network is randomly initialised from `config`.
 version: 1
 
 stages:
+  # What the animal is (species, breeds: the frozen ImageNet classifier, trained on real photos) and where it
+  # is (mask, crop box). Every model stage crops to its crop box.
+  recognize:
+    implementation: imagenet_recognize
+    inputs: [image]
+    params: {species: "", bbox: null, margin: 0.08}
+
   encode:
     implementation: model_encode
-    inputs: [image]
+    inputs: [image, recognize]
     params: &model
       checkpoint: animallift/weights/cpu   # the shipped CPU model (MODEL.md); "" = random init from config
       config: configs/cpu.yaml
@@ -18,30 +26,28 @@ stages:
 
   geometry:
     implementation: model_geometry
-    inputs: [encode]
-    params: *model
+    inputs: [encode, recognize]
+    params: {<<: *model, species_from: recognize}
 
   fur:
     implementation: model_fur
     inputs: [encode]
     params: {<<: *model, seed: 0}
 
-  texture_flow:
-    implementation: model_texture_flow
-    inputs: [encode]
-    params: {<<: *model, steps: 50, cfg_scale: 3.0, seed: 0}
-
-  ae_decode:
-    implementation: model_ae_decode
-    inputs: [texture_flow]
-    params: *model
+  # The coat of the photo's animal on the UV layout. The learned texture (the paper's flow + AE decoder) is
+  # the alternative: add the texture_flow and ae_decode nodes of configs/pipeline_flow_texture.yaml and bind
+  # usd_export's texture input to ae_decode.
+  texture:
+    implementation: photo_coat
+    inputs: [image, recognize]
+    params: {res: 512}
 
   strand_rebuild:
     implementation: uv_strand_rebuild
     inputs: [geometry, fur]
-    params: {root_width: 0.0006, tip_ratio: 0.1}
+    params: {root_width: 0.0006, tip_ratio: 0.1, skin_influences: 8}   # 8: fur stays within 1 mm under large poses
 
   usd_export:
     implementation: usd_skel_export
-    inputs: [encode, geometry, ae_decode, strand_rebuild]
+    inputs: [recognize, encode, geometry, texture, strand_rebuild]
     params: {format: usdc, up_axis: Y}

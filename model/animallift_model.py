@@ -81,9 +81,20 @@ class AnimalLiftModel(nn.Module):
         color = self.color(images) if self.color is not None else None
         return EncoderOutput(tokens, inter, color)
 
-    def predict_geometry(self, enc: EncoderOutput) -> torch.Tensor:
-        """-> vertices [B,N,3] float32, metres, canonical frame (zero pose)."""
-        return self.geometry(enc.tokens)[0]
+    def predict_geometry(self, enc: EncoderOutput, species_probs: dict[str, torch.Tensor] | None = None
+                         ) -> torch.Tensor:
+        """-> vertices [B,N,3] float32, metres, canonical frame (zero pose).
+
+        ``species_probs`` {name: [B]} (e.g. the recognizer's) mixes the species mean shapes instead of the head's
+        own classifier; species the head does not know are left out (the rest renormalised). Ignored by a head
+        without a species prior."""
+        names = list(self.cfg.geometry.species)
+        if species_probs is None or not names:
+            return self.geometry(enc.tokens)[0]
+        p = torch.stack([species_probs.get(n, torch.zeros(enc.tokens.shape[0])) for n in names], dim=1).float()
+        p = p / p.sum(dim=1, keepdim=True).clamp_min(1e-8)
+        dv, _ = self.geometry.offsets_and_logits(enc.tokens, p)
+        return self.geometry.mean_vertices[None] + dv
 
     def predict_species(self, enc: EncoderOutput) -> dict[str, torch.Tensor] | None:
         """Species probabilities {name: [B]} of the geometry head's species prior (None without one)."""

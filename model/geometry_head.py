@@ -50,8 +50,13 @@ class GeometryHead(nn.Module):
         nn.init.zeros_(self.mlp[-1].weight)
         nn.init.zeros_(self.mlp[-1].bias)
 
-    def offsets_and_logits(self, tokens: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
-        """tokens [B,L,D] -> (dV [B,N,3] metres, species logits [B,K] or None without a species prior)."""
+    def offsets_and_logits(self, tokens: torch.Tensor, species_probs: torch.Tensor | None = None
+                           ) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """tokens [B,L,D] -> (dV [B,N,3] metres, species logits [B,K] or None without a species prior).
+
+        ``species_probs`` [B,K] (the config's species order, rows summing to 1) replaces the head's own classifier
+        in mixing the species mean shapes: a recognizer trained on real photos knows the species better than a
+        classifier trained on our renders (MODEL.md)."""
         x = tokens
         for blk in self.blocks:
             x = blk(x)
@@ -60,7 +65,8 @@ class GeometryHead(nn.Module):
         if not self.species:
             return dv, None
         logits = self.species_logits(h)
-        return dv + torch.einsum("bk,knc->bnc", logits.softmax(-1), self.species_offsets), logits
+        mix = logits.softmax(-1) if species_probs is None else species_probs.to(dv)
+        return dv + torch.einsum("bk,knc->bnc", mix, self.species_offsets), logits
 
     def offsets(self, tokens: torch.Tensor) -> torch.Tensor:
         """tokens [B,L,D] -> dV [B,N,3] (metres)."""

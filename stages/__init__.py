@@ -6,6 +6,8 @@ inside their functions, so validating pipeline.yaml stays cheap.
 """
 
 IMPLEMENTATIONS: dict[str, tuple[str, str]] = {
+    "imagenet_recognize": ("recognize", "animallift.stages.recognize"),
+    "photo_coat": ("texture", "animallift.stages.texture"),
     "model_encode": ("encode", "animallift.stages.encode"),
     "model_geometry": ("geometry", "animallift.stages.geometry"),
     "model_fur": ("fur", "animallift.stages.fur"),

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from animallift.engine.stage import declare
-from animallift.stages._model import CODE, ModelParams, check_same_model, load_model, package_weight_files
+from animallift.stages._model import ModelParams, check_same_model, load_model, package_weight_files
 
 
 @dataclass(frozen=True)
@@ -25,5 +25,4 @@ def ae_decode(p: AeDecodeParams, *, texture_flow) -> np.ndarray:
 
 
 DECLARATION = declare(stage="ae_decode", implementation="model_ae_decode", version="1", inputs=("texture_flow",),
-                      params=AeDecodeParams, codec="image", code=("animallift.stages.ae_decode", *CODE),
-                      fn=ae_decode, files=package_weight_files)
+                      params=AeDecodeParams, codec="image", fn=ae_decode, files=package_weight_files)

@@ -1,8 +1,11 @@
 """encode: photo -> encoder features (tokens, intermediate tokens, color token) + the preprocessed input.
 
 Reads the image through :func:`animallift.imaging.load_image` (any supported format, alpha composited, EXIF
-orientation undone); crops to ``bbox`` when given, else to the alpha mask's bounding box, else to the animal
-found by the EfficientNet-Lite0 classifier's class-activation map (``find_animal``), else the whole frame; pads to a square with the background grey and resizes to the model's input size.
+orientation undone) and crops it to a square around the ``recognize`` stage's animal box (the user's bbox, the
+alpha mask or the found animal) in which the animal fills ``fill`` of the side, as in the training renders
+(outside the photo = background grey), resized to the model's input. Framing matters: with the classifier's
+tight crop (the animal filling 86 % of the side) the shipped model's CD-L1 on the first 120 synthetic test
+samples rose from 0.0099 to 0.0108 (MODEL.md).
 """
 from __future__ import annotations
 
@@ -17,36 +20,30 @@ from animallift.stages._model import CODE, ModelParams, load_model, model_id, pa
 
 @dataclass(frozen=True)
 class EncodeParams(ModelParams):
-    bbox: tuple[float, float, float, float] | None = param(None, "crop box x0, y0, x1, y1 in pixels of the "
-                                                                 "upright photo; null: the alpha mask, else find_animal")
-    margin: float = param(0.08, "extra border around the crop box, as a fraction of its longer side")
-    find_animal: bool = param(True, "without bbox or alpha: crop to the ImageNet classifier's class-activation "
-                                    "map of the animal (false: use the full frame)")
+    fill: float = param(0.65, "share of the model input's side that the animal's longer side fills (the "
+                              "median of the training renders is 0.65)", gt=0.05, le=1.0)
 
 
-def preprocess(loaded, p: EncodeParams, size: int) -> np.ndarray:
-    """float32 [3,size,size] in [0,1]: the photo cropped to the animal (animallift.preprocess.model_input)."""
-    from animallift.preprocess import model_input
-
-    return model_input(loaded, size, bbox=p.bbox, margin=p.margin, find_animal=p.find_animal)
-
-
-def encode(p: EncodeParams, *, image: ImageInput) -> dict[str, np.ndarray]:
+def encode(p: EncodeParams, *, image: ImageInput, recognize) -> dict[str, np.ndarray]:
     import torch
 
     from animallift.imaging import load_image
+    from animallift.preprocess import crop_square
+    from animallift.recognize.recognition import square_box
 
     model, _ = load_model(p)
-    x = preprocess(load_image(image.path), p, model.cfg.image_size)
+    box = square_box(recognize["animal_box"], margin=(1.0 / p.fill - 1.0) / 2.0)
+    x = crop_square(load_image(image.path).rgb, box, model.cfg.image_size)
     with torch.inference_mode():
         enc = model.encode(torch.from_numpy(x)[None])
     out = {"tokens": enc.tokens.numpy(), "intermediate": enc.intermediate.numpy(), "image": x,
-           "model_id": model_id(p)}
+           "crop_box": box.astype(np.int64), "model_id": model_id(p)}
     if enc.color is not None:
         out["color"] = enc.color.numpy()
     return out
 
 
-DECLARATION = declare(stage="encode", implementation="model_encode", version="1", inputs=("image",),
-                      params=EncodeParams, codec="npz", code=("animallift.stages.encode", "animallift.imaging", "animallift.preprocess", *CODE),
+DECLARATION = declare(stage="encode", implementation="model_encode", version="3", inputs=("image", "recognize"),
+                      params=EncodeParams, codec="npz",
+                      code=("animallift.stages.encode", "animallift.imaging", "animallift.preprocess", *CODE),
                       fn=encode, files=package_weight_files)

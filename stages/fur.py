@@ -7,13 +7,13 @@ import numpy as np
 
 from animallift.engine.params import param
 from animallift.engine.stage import declare
-from animallift.stages._model import (CODE, ModelParams, check_same_model, encoder_output, load_model,
+from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
                                       package_weight_files)
 
 
 @dataclass(frozen=True)
 class FurParams(ModelParams):
-    seed: int = param(0, "sampler seed (used when the fur head is a flow model)")
+    seed: int = param(0, "sampler seed (used when the fur head is a flow model)", ge=0, le=2**63 - 1)
 
 
 def fur(p: FurParams, *, encode) -> dict[str, np.ndarray]:
@@ -28,4 +28,4 @@ def fur(p: FurParams, *, encode) -> dict[str, np.ndarray]:
 
 
 DECLARATION = declare(stage="fur", implementation="model_fur", version="1", inputs=("encode",), params=FurParams,
-                      codec="npz", code=("animallift.stages.fur", *CODE), fn=fur, files=package_weight_files)
+                      codec="npz", fn=fur, files=package_weight_files)

@@ -1,10 +1,22 @@
-"""geometry: encoder features -> canonical mesh vertices (template topology) and regressed joints."""
+"""geometry: encoder features + what the recognizer read -> canonical mesh vertices (template topology), joints.
+
+The shape is a prior plus the learned head's residual:
+- ``shape_prior: species_means`` — the species mean shapes stored in the head (means of its training renders),
+  mixed by species probabilities from ``species_from``: ``recognize`` (the ImageNet recognizer, trained on real
+  photos), ``head`` (the head's own classifier, trained on renders: the v1 behaviour) or ``fused`` (the two
+  mixed by the recognizer's confidence c: c·p_recognizer + (1 − c)·p_head);
+- ``shape_prior: breed_table`` — the shape of the breed-table entries (canon/breeds.yaml, fitted to their real
+  measurements) under the recognizer's breed probabilities (its ``breed_top_k`` most likely breeds).
+``residual`` scales the head's learned residual added to the prior (0 = the prior alone).
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
+from animallift.engine.params import param
 from animallift.engine.stage import declare
 from animallift.stages._model import (CODE, ModelParams, check_same_model, encoder_output, load_model,
                                       package_weight_files)
@@ -12,12 +24,46 @@ from animallift.stages._model import (CODE, ModelParams, check_same_model, encod
 
 @dataclass(frozen=True)
 class GeometryParams(ModelParams):
-    pass
+    shape_prior: Literal["species_means", "breed_table"] = param(
+        "species_means", "the shape the head's residual is added to (module docstring)")
+    species_from: Literal["fused", "recognize", "head"] = param(
+        "fused", "species probabilities that mix the species mean shapes (shape_prior species_means)")
+    breed_top_k: int = param(5, "breeds of the recognizer mixed into the breed_table prior", ge=1, le=200)
+    residual: float = param(1.0, "weight of the learned head's residual on top of the prior", ge=0.0, le=2.0)
 
 
-def geometry(p: GeometryParams, *, encode) -> dict[str, np.ndarray]:
+def _species_mix(p: GeometryParams, recognize, head: dict | None) -> dict | None:
+    """{species: probability} that mixes the species mean shapes, or None for the head's own classifier."""
+    from animallift.canon.morphology import SPECIES
+    from animallift.recognize.recognition import Recognition
+
+    rec = Recognition.from_arrays(recognize)
+    given = {s: float(v) for s, v in zip(SPECIES, rec.species_probs)}
+    if p.species_from == "head":
+        return None
+    if p.species_from == "fused" and head is not None:
+        c = rec.confidence
+        return {s: c * given[s] + (1.0 - c) * head.get(s, 0.0) for s in SPECIES}
+    return given
+
+
+def _breed_prior(template, recognize, k: int) -> np.ndarray:
+    """float64 [N,3]: the template shaped by the recognizer's k most likely breeds (coefficients mixed)."""
+    from animallift.canon.breeds import load_breeds
+
+    probs = np.asarray(recognize["breed_probs"], np.float64)
+    top = np.argsort(-probs, kind="stable")[:k]
+    top = top[probs[top] > 0]
+    table = load_breeds()
+    w = probs[top] / probs[top].sum()
+    coeffs = np.tensordot(w, np.stack([table[i].coeffs() for i in top]), axes=1)
+    return template.shape(coeffs)[0].astype(np.float64)
+
+
+def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
     """-> vertices float32 [N,3], joints float32 [35,3]: canonical frame (zero pose), metres; with a species
-    prior (config geometry.species) also species_probs float32 [6] in canon.morphology.SPECIES order."""
+    prior in the model (config geometry.species) also head_species_probs float32 [6] (canon.morphology.SPECIES
+    order): the head's own classifier, for comparison with the recognizer."""
     import torch
 
     from animallift.canon.morphology import SPECIES
@@ -26,16 +72,26 @@ def geometry(p: GeometryParams, *, encode) -> dict[str, np.ndarray]:
     model, template = load_model(p)
     enc = encoder_output(encode)
     with torch.inference_mode():
-        v = model.predict_geometry(enc)[0].numpy().astype(np.float32)
-        species = model.predict_species(enc)
+        head = model.predict_species(enc)
+        head_probs = None if head is None else {s: float(v[0]) for s, v in head.items()}
+        # the head's residual alone: species probabilities of zero mix no species mean shape in
+        zero = {s: torch.zeros(1) for s in SPECIES}
+        dv = model.predict_geometry(enc, zero)[0].numpy() - model.geometry.mean_vertices.numpy()
+        if p.shape_prior == "breed_table":
+            v = _breed_prior(template, recognize, p.breed_top_k) + p.residual * dv
+        else:
+            mix = _species_mix(p, recognize, head_probs)
+            given = None if mix is None else {s: torch.tensor([w]) for s, w in mix.items()}
+            v = model.predict_geometry(enc, given)[0].numpy() - (1.0 - p.residual) * dv
+    v = np.asarray(v, np.float32)
     out = {"vertices": v, "joints": template.regress_joints(v)}
-    if species is not None:
-        out["species_probs"] = np.array([float(species[s][0]) if s in species else 0.0 for s in SPECIES],
-                                        np.float32)
+    if head_probs is not None:
+        out["head_species_probs"] = np.array([head_probs.get(s, 0.0) for s in SPECIES], np.float32)
     return out
 
 
-DECLARATION = declare(stage="geometry", implementation="model_geometry", version="1", inputs=("encode",),
-                      params=GeometryParams, codec="npz",
-                      code=("animallift.stages.geometry", "animallift.canon.morphology", *CODE),
+DECLARATION = declare(stage="geometry", implementation="model_geometry", version="2",
+                      inputs=("encode", "recognize"), params=GeometryParams, codec="npz",
+                      code=("animallift.stages.geometry", "animallift.canon.morphology", "animallift.canon.breeds",
+                            "animallift.recognize", *CODE),
                       fn=geometry, files=package_weight_files)

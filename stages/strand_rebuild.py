@@ -15,9 +15,11 @@ from animallift.engine.stage import declare
 
 @dataclass(frozen=True)
 class StrandParams:
-    root_width: float = param(0.0006, "strand width at the root, metres (USD widths are diameters)")
-    tip_ratio: float = param(0.1, "tip width as a fraction of the root width")
-    skin_influences: int = param(4, "joints per strand in the rigid root skinning")
+    root_width: float = param(0.0006, "strand width at the root, metres (USD widths are diameters)", gt=0.0,
+                              le=0.05)
+    tip_ratio: float = param(0.1, "tip width as a fraction of the root width", ge=0.0, le=1.0)
+    skin_influences: int = param(4, "joints per strand in the rigid root skinning (a root blends at most the 12 "
+                                    "joints of its face's 3 corners)", ge=1, le=12)
 
 
 def strand_rebuild(p: StrandParams, *, geometry, fur) -> dict[str, np.ndarray]:
@@ -37,6 +39,4 @@ def strand_rebuild(p: StrandParams, *, geometry, fur) -> dict[str, np.ndarray]:
 
 
 DECLARATION = declare(stage="strand_rebuild", implementation="uv_strand_rebuild", version="1",
-                      inputs=("geometry", "fur"), params=StrandParams, codec="npz",
-                      code=("animallift.stages.strand_rebuild", "animallift.fur", "animallift.canon"),
-                      fn=strand_rebuild)
+                      inputs=("geometry", "fur"), params=StrandParams, codec="npz", fn=strand_rebuild)

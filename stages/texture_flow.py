@@ -7,15 +7,15 @@ import numpy as np
 
 from animallift.engine.params import param
 from animallift.engine.stage import declare
-from animallift.stages._model import (CODE, ModelParams, check_same_model, encoder_output, load_model,
+from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
                                       package_weight_files)
 
 
 @dataclass(frozen=True)
 class TextureFlowParams(ModelParams):
-    steps: int = param(50, "Euler steps of the flow sampler")
-    cfg_scale: float = param(3.0, "classifier-free guidance scale (1.0 = no guidance)")
-    seed: int = param(0, "seed of the initial noise")
+    steps: int = param(50, "Euler steps of the flow sampler", ge=1, le=10000)
+    cfg_scale: float = param(3.0, "classifier-free guidance scale (1.0 = no guidance)", ge=0.0, le=100.0)
+    seed: int = param(0, "seed of the initial noise", ge=0, le=2**63 - 1)
 
     def __post_init__(self):
         if self.steps < 1:
@@ -31,5 +31,4 @@ def texture_flow(p: TextureFlowParams, *, encode) -> dict[str, np.ndarray]:
 
 
 DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="1", inputs=("encode",),
-                      params=TextureFlowParams, codec="safetensors",
-                      code=("animallift.stages.texture_flow", *CODE), fn=texture_flow, files=package_weight_files)
+                      params=TextureFlowParams, codec="safetensors", fn=texture_flow, files=package_weight_files)

@@ -2,8 +2,11 @@
 
 Domain code: :func:`animallift.usd.asset.write_asset` (SkelRoot, Skeleton, skinned Body, Fur curves,
 UsdPreviewSurface) and :func:`animallift.synth.render.render.render_turntable` for the 6 preview views, shown
-beside the preprocessed input photo. With a species prior in the model, the predicted species goes into the
-SkelRoot's customData (``animallift:species``, ``animallift:species_probabilities``) and ``asset.json``.
+beside the model's input crop with the recognizer's mask outline. What the recognizer read (species and their
+probabilities, the top-3 breeds, its confidence, a warning when no animal was found) goes into the SkelRoot's
+customData (``animallift:species``, ``animallift:species_probabilities``, ``animallift:breeds``,
+``animallift:confidence``) and ``asset.json``. ``texture`` is any stage that yields a UV image (the photo coat by
+default, ``ae_decode`` for the learned texture flow).
 """
 from __future__ import annotations
 
@@ -23,7 +26,9 @@ class UsdParams:
     up_axis: Literal["Y", "Z"] = param("Y", "up axis of the layer (canonical Z-up is converted)")
     name: str = param("animal", "file stem of the asset")
     preview: bool = param(True, "render preview.png (input photo + 6 turntable views)")
-    preview_res: int = param(192, "pixels per preview view")
+    preview_res: int = param(192, "pixels per preview view", ge=16, le=4096)
+    clips: tuple[str, ...] = param((), "motion clips to add as SkelAnimations (walk, trot, gallop, idle, sit_down, "
+                                       "lie_down; the first is bound); see `pipeline animate --clip list`")
 
 
 def _strands(strand_rebuild):
@@ -33,8 +38,9 @@ def _strands(strand_rebuild):
     return Strands(**{k: strand_rebuild[k] for k in keys})
 
 
-def _preview(photo_chw: np.ndarray, vertices, template, texture: np.ndarray, strands, res: int) -> np.ndarray:
-    """uint8 [2·res, 5·res, 3]: the input photo (left, 2x2 cells) beside 6 turntable views (3 x 2)."""
+def _preview(encode, recognize, vertices, template, texture: np.ndarray, strands, res: int) -> np.ndarray:
+    """uint8 [2·res, 5·res, 3]: the input crop with the animal-mask outline (left, 2x2 cells) beside 6 turntable
+    views (3 x 2)."""
     import torch
 
     from animallift.synth.render.render import render_turntable
@@ -43,29 +49,35 @@ def _preview(photo_chw: np.ndarray, vertices, template, texture: np.ndarray, str
     tex = texture.astype(np.float32) / 255.0
     rs = None
     if strands is not None and len(strands):
-        h, w = tex.shape[:2]
-        cols = np.clip((strands.root_uv[:, 0] * w).astype(int), 0, w - 1)
-        rows = np.clip(((1.0 - strands.root_uv[:, 1]) * h).astype(int), 0, h - 1)
-        rs = RenderStrands(points=strands.points, colors=tex[rows, cols], widths=strands.widths)
+        from animallift.fur.root_color import root_colors  # the same coat colour as USD displayColor
+
+        rs = RenderStrands(points=strands.points, colors=root_colors(tex, strands.root_uv), widths=strands.widths)
     views = render_turntable(vertices, template.faces, template.uv, template.uv_faces, tex, rs, res=res, ssaa=1)
-    photo = torch.nn.functional.interpolate(torch.from_numpy(photo_chw)[None], size=(2 * res, 2 * res),
-                                            mode="bilinear", antialias=True)[0].permute(1, 2, 0).numpy()
+    photo = _photo_panel(encode["image"], encode["crop_box"], recognize, 2 * res)
     grid = np.concatenate([np.concatenate(views[:3], 1), np.concatenate(views[3:], 1)], 0)
     sheet = np.concatenate([photo, grid], 1)
     return np.clip(np.rint(sheet * 255.0), 0, 255).astype(np.uint8)
 
 
-def _species_info(geometry) -> dict:
-    """{"species": name, "species_probabilities": {name: p}} of the geometry head's species prior, or {}."""
-    from animallift.canon.morphology import SPECIES
+def _photo_panel(photo_chw: np.ndarray, crop_box, recognize, size: int) -> np.ndarray:
+    """float [size,size,3]: the model's input crop (``crop_box`` of the photo) with the recognizer's animal-mask
+    outline in yellow."""
+    import torch
+    from scipy import ndimage
 
-    if "species_probs" not in geometry:
-        return {}
-    probs = {s: round(float(v), 4) for s, v in zip(SPECIES, geometry["species_probs"])}
-    return {"species": max(probs, key=probs.get), "species_probabilities": probs}
+    from animallift.preprocess import crop_square
+
+    img = torch.nn.functional.interpolate(torch.from_numpy(photo_chw)[None], size=(size, size), mode="bilinear",
+                                          antialias=True)[0].permute(1, 2, 0).numpy().copy()
+    mask = np.asarray(recognize["mask"], np.float32) / 255.0
+    if mask.max() > 0:
+        m = crop_square(np.repeat(mask[..., None], 3, axis=2), crop_box, size, fill=0.0)[0] > 0.5
+        edge = m & ~ndimage.binary_erosion(m, iterations=max(1, size // 160))
+        img[edge] = (1.0, 0.85, 0.1)
+    return img
 
 
-def usd_export(p: UsdParams, *, encode, geometry, ae_decode, strand_rebuild, ctx) -> DirectoryArtifact:
+def usd_export(p: UsdParams, *, recognize, encode, geometry, texture, strand_rebuild, ctx) -> DirectoryArtifact:
     from animallift.atomic import atomic_write_json
     from animallift.canon.template import load_template
     from animallift.imaging import write_png
@@ -73,12 +85,15 @@ def usd_export(p: UsdParams, *, encode, geometry, ae_decode, strand_rebuild, ctx
 
     t = load_template()
     strands = _strands(strand_rebuild)
-    info = _species_info(geometry)
+    from animallift.recognize.recognition import Recognition
+
+    info = Recognition.from_arrays(recognize).summary()
+    usd_info = {**info, "breeds": {b["breed"]: b["probability"] for b in info["breeds"]}}  # customData: no lists
     asset = write_asset(ctx.scratch / f"{p.name}.{p.format}", vertices=geometry["vertices"], faces=t.faces,
                         uv=t.uv, uv_faces=t.uv_faces, joints=geometry["joints"], skin_indices=t.skin_indices,
-                        skin_weights=t.skin_weights, texture=ae_decode, strands=strands,
+                        skin_weights=t.skin_weights, texture=texture, strands=strands,
                         root_skin=(strand_rebuild["skin_indices"], strand_rebuild["skin_weights"]),
-                        up_axis=p.up_axis, custom_data=info)
+                        up_axis=p.up_axis, custom_data=usd_info, clips=p.clips)
     outputs = {"usd": asset.path.relative_to(ctx.scratch).as_posix()}
     if info:
         atomic_write_json(ctx.scratch / "asset.json", info)
@@ -86,15 +101,18 @@ def usd_export(p: UsdParams, *, encode, geometry, ae_decode, strand_rebuild, ctx
     if asset.texture is not None:
         outputs["texture"] = asset.texture.relative_to(ctx.scratch).as_posix()
     if p.preview:
-        sheet = _preview(encode["image"], geometry["vertices"], t, ae_decode, strands, p.preview_res)
+        sheet = _preview(encode, recognize, geometry["vertices"], t, texture, strands, p.preview_res)
         write_png(ctx.scratch / "preview.png", sheet)
         outputs["preview"] = "preview.png"
     return DirectoryArtifact(ctx.scratch, outputs)
 
 
-DECLARATION = declare(stage="usd_export", implementation="usd_skel_export", version="1",
-                      inputs=("encode", "geometry", "ae_decode", "strand_rebuild"), params=UsdParams,
+DECLARATION = declare(stage="usd_export", implementation="usd_skel_export", version="2",
+                      inputs=("recognize", "encode", "geometry", "texture", "strand_rebuild"), params=UsdParams,
                       codec="directory", code=("animallift.stages.usd_export", "animallift.usd", "animallift.canon",
                                                "animallift.synth.render", "animallift.imaging",
-                                               "animallift.atomic"),
+                                               "animallift.atomic", "animallift.recognize", "animallift.preprocess",
+                                               "animallift.canon.breeds", "animallift.fur",
+                                               "animallift.anim", "animallift.synth.poses",
+                                               "animallift.synth.pose_apply", "animallift.synth.pose_limits"),
                       fn=usd_export)

@@ -1,7 +1,9 @@
 """``pipeline eval``: the paper's metrics on a synthetic split, or the reference-free metrics on real photos.
 
-    pipeline eval --data DIR --split test [--json] [--out DIR] [--checkpoint DIR] [--weights DIR]
-    pipeline eval --photos DIR --checkpoint DIR [--json] [--out DIR] [--weights DIR]
+    pipeline eval --data DIR --split test [--pipeline FILE] [--set S.P=V] [--checkpoint DIR] [--json] [--out DIR]
+    pipeline eval --photos DIR [--pipeline FILE] [--set S.P=V] [--json] [--out DIR] [--weights DIR]
+
+Predictions come from the stage functions of the pipeline file (what `pipeline run` executes).
 """
 from __future__ import annotations
 
@@ -24,8 +26,13 @@ def register(sub) -> None:
     p.add_argument("--split", default="test", choices=("train", "val", "test"), help="split to evaluate")
     p.add_argument("--train-split", default="train", choices=("train", "val", "test"),
                    help="split the mean-template baselines are computed from")
-    p.add_argument("--checkpoint", type=Path, help="trained model folder (model.safetensors + config.json); "
-                   "without it only the baselines are evaluated")
+    p.add_argument("--checkpoint", type=Path, help="trained model folder (model.safetensors + config.json) for "
+                   "every model stage; default: the pipeline file's")
+    p.add_argument("--pipeline", type=Path, help="pipeline file whose stages make the predictions "
+                   "(default: ./pipeline.yaml): evaluation runs the code `pipeline run` runs")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="STAGE.PARAM=VALUE",
+                   help="override a stage param of the pipeline file (repeatable)")
+    p.add_argument("--baselines-only", action="store_true", help="evaluate only the mean-template baselines")
     p.add_argument("--weights", type=Path, help="folder with optional LPIPS/CLIP/Inception weights "
                    "(see animallift.evaluate.optional_weights); absent metrics are reported unavailable")
     p.add_argument("--out", type=Path, help="write results.{json,md,csv}, per_sample.csv and sheet.png here")
@@ -37,8 +44,6 @@ def register(sub) -> None:
     p.add_argument("--render-res", type=int, default=256, help="turntable render size in px (NIQE needs > 193)")
     p.add_argument("--no-fur-render", action="store_true", help="render the meshes without guide strands")
     p.add_argument("--points", type=int, default=10000, help="surface samples per mesh for CD-L1")
-    p.add_argument("--steps", type=int, help="flow-matching steps for the model's texture (default: checkpoint's)")
-    p.add_argument("--cfg-scale", type=float, help="classifier-free guidance scale (default: checkpoint's)")
     p.add_argument("--seed", type=int, default=0, help="seed of sampling, corruptions and texture latents")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -106,8 +111,7 @@ def run(args) -> int:
 def _run_dataset(args, template, unavailable: dict[str, str]):
     from animallift.evaluate.data import EvalDataset
     from animallift.evaluate.geometry import ChamferConfig
-    from animallift.evaluate.predictors import (MeanTemplatePredictor, ModelPredictor, SpeciesMeanPredictor,
-                                                TrainingMeans)
+    from animallift.evaluate.predictors import MeanTemplatePredictor, SpeciesMeanPredictor, TrainingMeans
     from animallift.evaluate.suite import EvalOptions, evaluate_dataset
     from animallift.train.dataset import check_template_digest
 
@@ -117,10 +121,10 @@ def _run_dataset(args, template, unavailable: dict[str, str]):
         raise InputError(f"{args.data} has no finished samples in split {args.split!r}; run `pipeline datagen`")
     means = TrainingMeans.from_dataset(ds, args.train_split, template.vertices, args.train_limit)
     predictors = []
-    if args.checkpoint is not None:
-        predictors.append(ModelPredictor(args.checkpoint, template, args.steps, args.cfg_scale, args.seed))
+    if not args.baselines_only:
+        predictors.append(_pipeline_predictor(args))
     else:
-        unavailable["model"] = "not evaluated: no --checkpoint DIR given"
+        unavailable["model"] = "not evaluated: --baselines-only"
     predictors += [MeanTemplatePredictor(means), SpeciesMeanPredictor(means)]
     vm = _view_metrics(args, template, unavailable, required=False)
     opts = EvalOptions(limit=args.limit, chamfer=ChamferConfig(n_points=args.points, seed=args.seed),
@@ -128,8 +132,20 @@ def _run_dataset(args, template, unavailable: dict[str, str]):
     return evaluate_dataset(ds, args.split, predictors, template, opts, vm, progress=not args.quiet)
 
 
+def _pipeline_predictor(args):
+    """The stages of the pipeline file (with --checkpoint and --set applied) as the evaluated model."""
+    from animallift.engine.spec import load_spec
+    from animallift.evaluate.pipeline_predictor import PipelinePredictor
+
+    overrides = list(args.overrides)
+    if args.checkpoint is not None:
+        spec = load_spec(args.pipeline, overrides=tuple(overrides))
+        overrides += [f"{n}.checkpoint={args.checkpoint}" for n, st in spec.stages.items()
+                      if hasattr(st.params, "checkpoint")]
+    return PipelinePredictor(args.pipeline, tuple(overrides))
+
+
 def _run_photos(args, template, unavailable: dict[str, str]):
-    from animallift.evaluate.predictors import ModelPredictor
     from animallift.evaluate.suite import evaluate_photos
 
     if not args.photos.is_dir():
@@ -137,8 +153,8 @@ def _run_photos(args, template, unavailable: dict[str, str]):
     paths = sorted(p for p in args.photos.iterdir() if p.suffix.lower() in PHOTO_SUFFIXES)
     if not paths:
         raise InputError(f"{args.photos} holds no photos ({', '.join(sorted(PHOTO_SUFFIXES))})")
-    if args.checkpoint is None:
-        raise InputError("--photos evaluates the model's assets; pass --checkpoint DIR")
-    predictor = ModelPredictor(args.checkpoint, template, args.steps, args.cfg_scale, args.seed)
+    if args.baselines_only:
+        raise InputError("--photos evaluates the pipeline's assets; drop --baselines-only")
+    predictor = _pipeline_predictor(args)
     vm = _view_metrics(args, template, unavailable, required=True)
     return evaluate_photos(paths[: args.limit] if args.limit else paths, predictor, vm, progress=not args.quiet)

@@ -4,11 +4,11 @@
   the per-cell mean groom of the *training* split; ignores the input.
 * ``species_mean``: the same means taken per species over the training split, chosen by the sample's GT
   species (an oracle: it is told the species); a species absent from training falls back to the global mean.
-* ``model``: a checkpoint through the model API (contracts §3), predictions brought to the GT resolutions.
+* ``model``: the stages of a pipeline file (:mod:`animallift.evaluate.pipeline_predictor`: the code ``pipeline
+  run`` executes), predictions brought to the GT resolutions (:func:`to_gt_resolution`).
 """
 from __future__ import annotations
 
-import inspect
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -98,66 +98,6 @@ class SpeciesMeanPredictor:
         if sample is None:
             raise InputError("species_mean needs the GT species; it cannot run on unlabeled photos")
         return self.means.per_species.get(sample.species, self.means.overall)
-
-
-def _unwrap_module(obj):
-    if isinstance(obj, torch.nn.Module):
-        return obj
-    for item in obj if isinstance(obj, tuple | list) else ():
-        if isinstance(item, torch.nn.Module):
-            return item
-    raise InputError("load_checkpoint returned no model; check the checkpoint folder")
-
-
-class ModelPredictor:
-    """A trained checkpoint (contracts §3). Outputs are resampled to the GT resolutions given at predict time."""
-
-    name = "model"
-
-    def __init__(self, checkpoint: str | Path, template, steps: int | None = None, cfg_scale: float | None = None,
-                 seed: int = 0):
-        """steps / cfg_scale: flow-matching sampling settings; None takes the checkpoint config's values."""
-        from animallift.model import load_checkpoint
-
-        path = Path(checkpoint)
-        if not (path / "model.safetensors").is_file():
-            raise InputError(f"{path} holds no model.safetensors; pass --checkpoint DIR of a trained model")
-        self.model = _unwrap_module(load_checkpoint(path, template)).eval()
-        self.steps, self.cfg_scale, self.seed = steps, cfg_scale, seed
-        cfg = getattr(self.model, "cfg", None) or getattr(self.model, "config", None)
-        enc = getattr(cfg, "encoder", None)
-        self.input_size = int(getattr(enc, "input_size", 256))
-
-    @torch.inference_mode()
-    def predict_raw(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """RGB uint8 [H,W,3] (square-cropped and resized to the encoder size) -> model-resolution outputs."""
-        x = torch.from_numpy(np.ascontiguousarray(square_crop(image))).permute(2, 0, 1)[None].float() / 255.0
-        if x.shape[-1] != self.input_size:
-            x = torch.nn.functional.interpolate(x, size=(self.input_size,) * 2, mode="bilinear",
-                                                align_corners=False, antialias=True)
-        enc = self.model.encode(x)
-        verts = self.model.predict_geometry(enc)[0].float().numpy()
-        if "seed" in inspect.signature(self.model.predict_fur).parameters:  # a fur flow samples noise too
-            off, den = self.model.predict_fur(enc, seed=self.seed)
-        else:
-            off, den = self.model.predict_fur(enc)
-        z = self.model.sample_texture_latent(enc, steps=self.steps, cfg_scale=self.cfg_scale, seed=self.seed)
-        tex = self.model.decode_texture(z)[0].clamp(0, 1).permute(1, 2, 0).float().numpy()
-        return verts, tex, off[0].float().numpy(), den[0].float().numpy()
-
-    def predict(self, image: np.ndarray, sample: EvalSample | None) -> Prediction:
-        verts, tex, off, den = self.predict_raw(image)
-        if sample is not None:
-            tex, off, den = to_gt_resolution(tex, off, den, sample)
-        return Prediction(verts, tex, off, den)
-
-
-def square_crop(image: np.ndarray) -> np.ndarray:
-    """Centre square crop of [H,W,C] (a no-op for the dataset's square renders)."""
-    h, w = image.shape[:2]
-    s = min(h, w)
-    t, l = (h - s) // 2, (w - s) // 2
-    return image[t:t + s, l:l + s]
 
 
 def to_gt_resolution(tex: np.ndarray, off: np.ndarray, den: np.ndarray, sample: EvalSample):

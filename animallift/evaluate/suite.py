@@ -188,17 +188,22 @@ def _add_set_level(res: EvalResult, optional) -> None:
 def evaluate_photos(paths: Sequence[Path], predictor, view_metrics: ViewMetrics, progress: bool = True) -> EvalResult:
     """Reference-free metrics (semantic, NIQE, optional) of the model on real photos: a row per photo + mean."""
     from animallift.imaging import load_image
-    from animallift.preprocess import model_input
+    from animallift.preprocess import crop_square
 
     res = EvalResult()
     for path in tqdm(paths, desc="eval photos", unit="photo", disable=not progress):
         loaded = load_image(path)
         img = np.clip(np.rint(loaded.rgb * 255.0), 0, 255).astype(np.uint8)
-        # the model sees what `pipeline run` feeds it: the crop around the animal, not the whole frame
-        size = int(getattr(predictor, "input_size", 256))
-        crop = model_input(loaded, size).transpose(1, 2, 0)
+        pred = predictor.predict(img, None)  # the pipeline's stages: they find and crop the animal themselves
+        encoded = getattr(predictor, "last", {}).get("encode")
+        if encoded is not None:  # the crop the model saw
+            crop = np.asarray(encoded["image"]).transpose(1, 2, 0)
+        else:  # a baseline sees nothing: show the photo's centre square
+            h, w = img.shape[:2]
+            s = max(h, w)
+            crop = crop_square(loaded.rgb, ((w - s) // 2, (h - s) // 2, (w - s) // 2 + s, (h - s) // 2 + s),
+                               256).transpose(1, 2, 0)
         crop = np.clip(np.rint(crop * 255.0), 0, 255).astype(np.uint8)
-        pred = predictor.predict(crop, None)
         m, views = view_metrics.metrics(img, pred, tag=predictor.name)
         view_metrics.forget(pred)
         res.samples.append({"method": predictor.name, "condition": "photo", "sample": Path(path).name, **m})

@@ -39,7 +39,7 @@ def _rows(out: str) -> dict[str, dict]:
 def test_eval_baselines_json_and_files(dataset, tmp_path, capsys):
     out = tmp_path / "report"
     rc = main(["eval", "--data", str(dataset), "--split", "test", "--json", "--no-render", "--quiet",
-               "--points", "3000", "--out", str(out)])
+               "--points", "3000", "--out", str(out), "--baselines-only"])
     assert rc == 0
     printed = capsys.readouterr().out
     rows = _rows(printed)
@@ -53,7 +53,7 @@ def test_eval_baselines_json_and_files(dataset, tmp_path, capsys):
     assert rows["species_mean"]["l1_hair_cm"] < rows["mean_template"]["l1_hair_cm"]
     assert rows["species_mean"]["tex_l1"] < rows["mean_template"]["tex_l1"]
     assert rows["species_mean"]["cd_l1"] < rows["mean_template"]["cd_l1"]
-    assert "no --checkpoint" in json.loads(printed)["unavailable"]["model"]
+    assert "--baselines-only" in json.loads(printed)["unavailable"]["model"]
     for name in ("results.json", "results.md", "results.csv", "per_sample.csv", "sheet.png"):
         assert (out / name).is_file(), name
     with open(out / "per_sample.csv") as f:

@@ -27,15 +27,16 @@ def tmpl():
     return fake_template()
 
 
-def test_model_and_robustness_rows(tmp_path, tmpl, monkeypatch, capsys):
-    import animallift.commands.eval as eval_cmd
+def test_model_and_robustness_rows(tmp_path, capsys):
+    """The model row comes from the pipeline file's stage functions (what `pipeline run` executes)."""
+    from animallift.canon.template import load_template
     from animallift.model import build_model, load_config, save_checkpoint
 
-    monkeypatch.setattr(eval_cmd, "_load_template", lambda: tmpl)
-    data = write_tiny_dataset(tmp_path / "data", tmpl, n_train=2, n_test=1)
-    ckpt = save_checkpoint(tmp_path / "ckpt", build_model(load_config("configs/tiny.yaml"), template=tmpl))
+    real = load_template()  # the stages load the real template, so the data and checkpoint use it too
+    data = write_tiny_dataset(tmp_path / "data", real, n_train=2, n_test=1)
+    ckpt = save_checkpoint(tmp_path / "ckpt", build_model(load_config("configs/tiny.yaml"), template=real))
     rc = main(["eval", "--data", str(data), "--json", "--no-render", "--quiet", "--points", "1000",
-               "--checkpoint", str(ckpt)])
+               "--checkpoint", str(ckpt), "--set", "texture.res=64", "--set", "texture.candidates_per_breed=1"])
     assert rc == 0
     rows = json.loads(capsys.readouterr().out)["rows"]
     conds = {(r["method"], r["condition"]) for r in rows}

@@ -49,9 +49,9 @@ def real_run(tmp_path_factory):
     img[10:70, 15:85, 3] = 1.0  # alpha = the animal: encode crops to it
     write_png(tmp / "cat.png", img)
     tiny = str(ROOT / "configs" / "tiny.yaml")
-    model_stages = ("encode", "geometry", "fur", "texture_flow", "ae_decode")
+    model_stages = ("encode", "geometry", "fur")
     overrides = [f"{s}.config={tiny}" for s in model_stages] + [f"{s}.checkpoint=" for s in model_stages]
-    overrides += ["texture_flow.steps=2", "usd_export.preview_res=32"]
+    overrides += ["texture.res=64", "texture.candidates_per_breed=1", "usd_export.preview_res=32"]
     store = Store(tmp / "artifacts")
 
     def go(extra=()):
@@ -73,31 +73,51 @@ def test_real_pipeline_tiny_model(real_run):
     assert any(p.IsA(UsdSkel.Skeleton) for p in prims) and any(p.IsA(UsdGeom.BasisCurves) for p in prims)
     second = real_run()
     assert {r.status for r in second.records.values()} == {"cached"}
-    third = real_run(["texture_flow.cfg_scale=2.0"])
-    assert [n for n, r in third.records.items() if r.status == "computed"] == \
-        ["texture_flow", "ae_decode", "usd_export"]
+    third = real_run(["texture.chroma_keep=0.25"])
+    assert [n for n, r in third.records.items() if r.status == "computed"] == ["texture", "usd_export"]
+    fourth = real_run(["recognize.species=bear"])  # the recognizer and everything downstream of it rerun
+    assert {n for n, r in fourth.records.items() if r.status == "computed"} == set(fourth.records)
 
 
-def test_species_reaches_usd_and_asset_json(real_run, tmp_path):
-    """A model with a species prior: the geometry stage's probabilities land in the USD and asset.json."""
+def test_learned_texture_pipeline_runs(tmp_path):
+    """The alternative pipeline file (texture flow + AE decoder bound to usd_export's texture input) still runs."""
+    from animallift.engine import runner
+    from animallift.engine.spec import load_spec
+    from animallift.engine.store import Store
+    from animallift.imaging import write_png
+
+    img = np.zeros((64, 64, 4), np.float32)
+    img[8:56, 8:56, :3] = 0.6
+    img[8:56, 8:56, 3] = 1.0
+    write_png(tmp_path / "a.png", img)
+    tiny = str(ROOT / "configs" / "tiny.yaml")
+    stages = ("encode", "geometry", "fur", "texture_flow", "ae_decode")
+    overrides = [f"{s}.config={tiny}" for s in stages] + [f"{s}.checkpoint=" for s in stages]
+    overrides += ["texture_flow.steps=2", "usd_export.preview=false"]
+    spec = load_spec(ROOT / "configs" / "pipeline_flow_texture.yaml", overrides=overrides)
+    res = runner.run(spec, [str(tmp_path / "a.png")], Store(tmp_path / "artifacts"), out_dir=tmp_path / "out")[0]
+    assert not res.failed, [(r.name, r.reason, r.error) for r in res.failed]
+    assert res.records["ae_decode"].status == "computed" and "texture" not in res.records
+
+
+def test_recognition_reaches_usd_and_asset_json(real_run):
+    """What the recognizer read lands in asset.json and the SkelRoot customData; a user override wins."""
     import json
 
-    import yaml
     from pxr import Usd
 
     from animallift.canon.morphology import SPECIES
 
-    cfg = yaml.safe_load((ROOT / "configs" / "tiny.yaml").read_text())
-    cfg["geometry"]["species"] = ["cat", "dog", "wolf"]
-    path = tmp_path / "tiny_species.yaml"
-    path.write_text(yaml.safe_dump(cfg))
-    res = real_run([f"{s}.config={path}" for s in ("encode", "geometry", "fur", "texture_flow", "ae_decode")])
+    res = real_run(["recognize.species=fox"])
     assert not res.failed, [(r.name, r.reason, r.error) for r in res.failed]
     info = json.loads(Path(res.outputs["metadata"]).read_text())
-    probs = info["species_probabilities"]
-    assert set(probs) == set(SPECIES) and abs(sum(probs.values()) - 1.0) < 1e-3
-    assert probs["bear"] == probs["fox"] == probs["lion"] == 0.0 and info["species"] in ("cat", "dog", "wolf")
+    assert info["species"] == "fox" and info["species_source"] == "user" and info["confidence"] == 1.0
+    assert set(info["species_probabilities"]) == set(SPECIES)
+    assert all(b["breed"] for b in info["breeds"]) and len(info["breeds"]) <= 3
     stage = Usd.Stage.Open(res.outputs["usd"])
     root = stage.GetDefaultPrim()
-    assert root.GetCustomDataByKey("animallift:species") == info["species"]
-    assert root.GetCustomDataByKey("animallift:species_probabilities")["cat"] == pytest.approx(probs["cat"], abs=1e-4)
+    assert root.GetCustomDataByKey("animallift:species") == "fox"
+    assert root.GetCustomDataByKey("animallift:species_probabilities")["fox"] == pytest.approx(1.0)
+    noise = json.loads(Path(real_run().outputs["metadata"]).read_text())
+    # random noise is no animal: the closest species, with a warning (never a crash)
+    assert noise["species_source"] == "recognised" and "warning" in noise and noise["species"] in SPECIES

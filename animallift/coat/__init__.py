@@ -1,0 +1,1 @@
+"""The coat of the animal in a photo, as a UV texture in the canonical layout."""

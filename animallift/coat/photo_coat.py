@@ -1,0 +1,170 @@
+"""A UV texture that has the coat of the animal in the photo.
+
+What a photo cannot show — the UV layout, eyes, nose, pads, where a belly or a mask lies on the body — comes from
+our procedural coat recipes (:mod:`animallift.synth.texture`); what they cannot know — the colours of *this*
+animal — comes from the photo's animal pixels (the recognizer's mask). Two steps:
+
+1. **Pick the recipe.** Candidates are coats of the recognised breeds (the recognizer's likeliest breed-table
+   entries; every breed of the species when none is given), a few seeded colourways each, painted at low
+   resolution; the one whose CIELAB lightness/chroma quantile curves over the UV charts are closest to the
+   photo's animal pixels wins (so a black-and-white photo gets a piebald or tuxedo layout, a solid golden one a
+   solid coat).
+2. **Transfer the colours by lightness rank.** The winner is painted at full resolution; every chart texel takes
+   the photo colour at its own lightness quantile (texel at the 30th percentile of the texture's L* gets the
+   photo's 30th-percentile L*, and the mean a*, b* of the photo pixels of that lightness), plus half of its own
+   chroma deviation, so the recipe's structure (dark saddle, light belly, tabby stripes) stays and the colour
+   distribution, median included, becomes the photo's. The nose leather keeps the recipe's colour: it is not coat.
+
+Photo pixels are the mask's interior (eroded, to drop background at the edges), without the brightest and darkest
+2 % (specular highlights, deep shadow). A photo shows coat × shading, and shading only darkens: the texture
+(an albedo, which the DCC shades again) takes its median from the photo's ``lit_median`` lightness quantile
+rather than its median (texture rank q ↦ photo rank q^γ with 0.5^γ = lit_median), so a cream coat half in shade
+does not turn grey.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from animallift.photo.colour import lab_to_srgb, srgb_to_lab
+
+QUANTILES = np.linspace(0.02, 0.98, 25)
+
+
+@dataclass(frozen=True)
+class PhotoCoatConfig:
+    res: int = 512
+    """texture resolution (power of two)."""
+    candidates_per_breed: int = 3
+    """seeded colourways of each recipe breed considered when picking the recipe."""
+    breeds: int = 5
+    """the recognizer's likeliest breeds whose recipes are the candidates."""
+    chroma_keep: float = 0.5
+    """share of the recipe's own chroma deviation (per lightness rank) kept on top of the photo's colour."""
+    lit_median: float = 0.6
+    """the photo lightness quantile that becomes the texture's median (0.5: no shading compensation)."""
+    min_pixels: int = 64
+    """fewer animal pixels than this: the photo says too little, the recipe's own colours are kept."""
+    seed: int = 0
+
+
+def animal_pixels(rgb: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """float64 [M,3] CIELAB of the photo's animal pixels: mask > 0.5 eroded by ~1.5 % of the mask's size,
+    without the 2 % lightest and darkest."""
+    from scipy import ndimage
+
+    fg = np.asarray(mask) > (0.5 if mask.dtype.kind == "f" else 127)
+    if fg.sum() > 400:
+        rows, cols = np.nonzero(fg.any(1))[0], np.nonzero(fg.any(0))[0]
+        r = max(1, int(round(0.015 * max(rows[-1] - rows[0], cols[-1] - cols[0]))))
+        inner = ndimage.binary_erosion(fg, iterations=r)
+        if inner.sum() > 0.25 * fg.sum():
+            fg = inner
+    lab = srgb_to_lab(rgb[fg].astype(np.float64))
+    if len(lab) < 50:
+        return lab
+    lo, hi = np.quantile(lab[:, 0], [0.02, 0.98])
+    return lab[(lab[:, 0] >= lo) & (lab[:, 0] <= hi)]
+
+
+def quantile_curves(lab: np.ndarray) -> np.ndarray:
+    """float64 [Q,3]: L* quantiles and the mean a*, b* of the pixels in each lightness rank bin."""
+    order = np.argsort(lab[:, 0], kind="stable")
+    s = lab[order]
+    edges = np.linspace(0, len(s), len(QUANTILES) + 1).astype(int)
+    out = np.empty((len(QUANTILES), 3))
+    for i in range(len(QUANTILES)):
+        chunk = s[edges[i]:max(edges[i + 1], edges[i] + 1)]
+        out[i] = [np.median(chunk[:, 0]), chunk[:, 1].mean(), chunk[:, 2].mean()]
+    return out
+
+
+def lit_curves(photo_curves: np.ndarray, lit_median: float) -> np.ndarray:
+    """The photo's quantile curves [Q,3] re-read at ranks q^γ (0.5^γ = lit_median): shading-compensated."""
+    gamma = np.log(lit_median) / np.log(0.5)
+    q = QUANTILES ** gamma
+    return np.stack([np.interp(q, QUANTILES, photo_curves[:, c]) for c in range(3)], axis=1)
+
+
+def _coat_texels(template, res: int) -> np.ndarray:
+    """bool [res,res]: chart texels that are coat: all but the nose (its leather keeps the recipe's colour;
+    eyes, being small and dark, take the photo's darkest colours, which keeps them dark)."""
+    from animallift.canon.parts import PART_ID
+
+    return template.uv_mask(res) & (template.part_label_map(res) != PART_ID["nose"])
+
+
+@lru_cache(maxsize=64)
+def _candidates(template, species: str, breeds: tuple[str, ...], n_per_breed: int, seed: int, res: int = 64):
+    """((breed, seed) ids, their quantile curves [C,Q,3]) of low-resolution recipe coats of ``breeds``."""
+    from animallift.synth.texture import coat_texture
+
+    occ = template.uv_mask(res)
+    ids, curves = [], []
+    for breed in breeds:
+        b_i = int.from_bytes(breed.encode()[:4].ljust(4, b"_"), "little") % 997  # seed stable per breed name
+        for k in range(n_per_breed):
+            s = seed * 1000 + b_i * 17 + k
+            img, _ = coat_texture(template, species, breed, np.random.default_rng(s), res=res, detail=False)
+            ids.append((breed, s))
+            curves.append(quantile_curves(srgb_to_lab(img[occ].astype(np.float64))))
+    return tuple(ids), np.stack(curves)
+
+
+def _breeds(species: str, breeds) -> tuple[str, ...]:
+    from animallift.canon.morphology import BREEDS
+
+    return tuple(breeds) if breeds else tuple(BREEDS[species])
+
+
+def pick_recipe(template, species: str, photo_curves: np.ndarray, config: PhotoCoatConfig,
+                breeds: tuple[str, ...] | None = None) -> tuple[str, int]:
+    """(recipe breed, seed) whose coat's quantile curves are nearest the photo's (L1 in CIELAB)."""
+    ids, curves = _candidates(template, species, _breeds(species, breeds), config.candidates_per_breed,
+                              config.seed)
+    cost = np.abs(curves - photo_curves[None]).sum(axis=(1, 2))
+    return ids[int(np.argmin(cost))]
+
+
+def transfer(texture: np.ndarray, coat: np.ndarray, photo_curves: np.ndarray, chroma_keep: float) -> np.ndarray:
+    """Recolour the ``coat`` texels of ``texture`` float [H,W,3] sRGB by lightness rank (module docstring)."""
+    lab = srgb_to_lab(texture[coat].astype(np.float64))
+    rank = np.empty(len(lab))
+    rank[np.argsort(lab[:, 0], kind="stable")] = (np.arange(len(lab)) + 0.5) / len(lab)
+    own = quantile_curves(lab)
+    new = np.empty_like(lab)
+    for c in range(3):
+        target = np.interp(rank, QUANTILES, photo_curves[:, c])
+        if c == 0:
+            new[:, 0] = target
+        else:
+            new[:, c] = target + chroma_keep * (lab[:, c] - np.interp(rank, QUANTILES, own[:, c]))
+    out = texture.astype(np.float32).copy()
+    out[coat] = lab_to_srgb(new).astype(np.float32)
+    return out
+
+
+def photo_coat(template, species: str, rgb: np.ndarray, mask: np.ndarray,
+               config: PhotoCoatConfig = PhotoCoatConfig(), breeds: tuple[str, ...] | None = None
+               ) -> tuple[np.ndarray, dict]:
+    """(texture float32 [res,res,3] sRGB in [0,1] (contracts.md UV convention), info dict) for the animal in
+    photo rgb float [H,W,3] under ``mask`` ([H,W], float in [0,1] or uint8), of the recognised ``species`` and
+    (optionally) its likeliest breed-table ids ``breeds`` (their recipes are the candidates)."""
+    from animallift.synth.texture import coat_texture
+
+    pixels = animal_pixels(rgb, mask)
+    info = {"species": species, "animal_pixels": int(len(pixels))}
+    if len(pixels) < config.min_pixels:
+        breed, seed = _candidates(template, species, _breeds(species, breeds)[:1], 1, config.seed)[0][0]
+        tex, recipe = coat_texture(template, species, breed, np.random.default_rng(seed), res=config.res)
+        return tex, {**info, "recipe": breed, "recipe_seed": seed, "pattern": recipe["pattern"],
+                     "transfer": False}
+    curves = lit_curves(quantile_curves(pixels), config.lit_median)
+    breed, seed = pick_recipe(template, species, curves, config, breeds)
+    tex, recipe = coat_texture(template, species, breed, np.random.default_rng(seed), res=config.res)
+    out = transfer(tex, _coat_texels(template, config.res), curves, config.chroma_keep)
+    median = np.median(pixels, axis=0)
+    return out, {**info, "recipe": breed, "recipe_seed": seed, "pattern": recipe["pattern"], "transfer": True,
+                 "photo_median_lab": [round(float(v), 2) for v in median]}

@@ -1,0 +1,179 @@
+"""What the animal in a photo is and where it is: the typed result of the ``recognize`` stage.
+
+:func:`recognize` finds the animal (the user's box, else an informative alpha channel, else the animal mask of
+:mod:`animallift.photo.mask`), classifies it with the frozen ImageNet classifier
+(:mod:`animallift.recognize.classifier`) and reads the probabilities as species
+(:mod:`animallift.recognize.species_map`) and as breeds of the breed table (:mod:`animallift.canon.breeds`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from animallift.canon.morphology import SPECIES
+
+LOW_MASS_WARNING = ("no dog, cat, fox, wolf, bear or lion recognised in the photo (animal mass {mass:.2f}); "
+                    "the asset is the closest species ({species}); set recognize.species=NAME to choose one")
+
+
+@dataclass(frozen=True)
+class RecognizeConfig:
+    """How the photo is read (the recognize stage's params map onto this)."""
+    species: str = ""
+    """user override of the species ("" = recognised)."""
+    bbox: tuple[float, float, float, float] | None = None
+    """user crop box x0, y0, x1, y1 in pixels of the upright photo (None = found)."""
+    margin: float = 0.08
+    """border added around the animal box on each side, as a fraction of its longer side."""
+    flip: bool = True
+    """also classify the mirrored views."""
+    whole_frame: bool = True
+    """also classify the whole frame (ImageNet protocol), not only the animal crop."""
+    min_animal_mass: float = 0.25
+    """below this animal mass the result carries a warning (the species is still the closest one)."""
+
+
+@dataclass(frozen=True)
+class Recognition:
+    """The recognize stage's artifact.
+
+    species_probs float32 [6] over canon.morphology.SPECIES (sums to 1); breed_probs float32 [B] over
+    canon.breeds.load_breeds() order (sums to 1 within the recognised species); top5 int64 [5] ImageNet class
+    ids with top5_probs float32 [5]; animal_mass: weighted probability of our species' classes in [0,1];
+    crop_box int64 [4] square x0, y0, x1, y1 in photo pixels (may extend past the photo; margin included) — the
+    square every model stage sees; animal_box float32 [4] the tight animal box; mask uint8 [H,W] animal
+    mask of the photo (255 = animal); overridden: the species came from the user.
+    """
+    species_probs: np.ndarray
+    breed_probs: np.ndarray
+    top5: np.ndarray
+    top5_probs: np.ndarray
+    animal_mass: float
+    crop_box: np.ndarray
+    animal_box: np.ndarray
+    mask: np.ndarray
+    overridden: bool
+    min_animal_mass: float
+
+    @property
+    def species(self) -> str:
+        return SPECIES[int(np.argmax(self.species_probs))]
+
+    @property
+    def confidence(self) -> float:
+        """How sure the recognizer is of the species: its probability times the animal mass (1.0 when set by
+        the user)."""
+        return 1.0 if self.overridden else float(self.species_probs.max()) * self.animal_mass
+
+    @property
+    def warning(self) -> str | None:
+        if self.overridden or self.animal_mass >= self.min_animal_mass:
+            return None
+        return LOW_MASS_WARNING.format(mass=self.animal_mass, species=self.species)
+
+    def top_breeds(self, k: int = 3) -> list[tuple[str, float]]:
+        """The k most likely breed-table entries (id, probability), most likely first."""
+        from animallift.canon.breeds import load_breeds
+
+        table = load_breeds()
+        order = np.argsort(-self.breed_probs, kind="stable")[:k]
+        return [(table[i].id, round(float(self.breed_probs[i]), 4)) for i in order if self.breed_probs[i] > 0]
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        return {"species_probs": self.species_probs.astype(np.float32),
+                "breed_probs": self.breed_probs.astype(np.float32), "top5": self.top5.astype(np.int64),
+                "top5_probs": self.top5_probs.astype(np.float32),
+                "animal_mass": np.float32(self.animal_mass), "crop_box": self.crop_box.astype(np.int64),
+                "animal_box": self.animal_box.astype(np.float32), "mask": self.mask.astype(np.uint8),
+                "overridden": np.bool_(self.overridden), "min_animal_mass": np.float32(self.min_animal_mass)}
+
+    @classmethod
+    def from_arrays(cls, a: dict[str, np.ndarray]) -> "Recognition":
+        def scalar(k):  # stored as 0-d arrays; a codec may hand them back with shape (1,)
+            return np.asarray(a[k]).reshape(-1)[0]
+
+        return cls(np.asarray(a["species_probs"]), np.asarray(a["breed_probs"]), np.asarray(a["top5"]),
+                   np.asarray(a["top5_probs"]), float(scalar("animal_mass")), np.asarray(a["crop_box"]),
+                   np.asarray(a["animal_box"]), np.asarray(a["mask"]), bool(scalar("overridden")),
+                   float(scalar("min_animal_mass")))
+
+    def summary(self) -> dict:
+        """What reaches the user (asset.json, SkelRoot customData)."""
+        out = {"species": self.species,
+               "species_probabilities": {s: round(float(p), 4) for s, p in zip(SPECIES, self.species_probs)},
+               "breeds": [{"breed": b, "probability": p} for b, p in self.top_breeds(3)],
+               "confidence": round(self.confidence, 4), "animal_mass": round(self.animal_mass, 4),
+               "species_source": "user" if self.overridden else "recognised"}
+        if self.warning:
+            out["warning"] = self.warning
+        return out
+
+
+def breed_probabilities(probs: np.ndarray, species: str) -> np.ndarray:
+    """float32 [B] over the breed table: the ImageNet probability of each entry's classes, renormalised within
+    ``species``; an entry without an ImageNet class gets nothing, unless no entry of the species has any mass,
+    then the species' entries share it evenly."""
+    from animallift.canon.breeds import load_breeds
+
+    table = load_breeds()
+    out = np.zeros(len(table), np.float64)
+    members = [i for i, b in enumerate(table) if b.species == species]
+    for i in members:
+        out[i] = sum(float(probs[c]) for c in table[i].imagenet)
+    if out.sum() <= 1e-12:
+        out[members] = 1.0
+    return (out / out.sum()).astype(np.float32)
+
+
+def square_box(box, margin: float) -> np.ndarray:
+    """int64 [4]: the square around box (x0, y0, x1, y1) with ``margin`` of its longer side on each side."""
+    x0, y0, x1, y1 = (float(v) for v in box)
+    side = max(x1 - x0, y1 - y0) * (1 + 2 * margin)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    return np.array([round(cx - side / 2), round(cy - side / 2), round(cx + side / 2), round(cy + side / 2)],
+                    np.int64)
+
+
+def recognize(image, config: RecognizeConfig = RecognizeConfig()) -> Recognition:
+    """Read a LoadedImage (animallift.imaging): where the animal is, what species and breed it is."""
+    from animallift.errors import InputError
+    from animallift.recognize.classifier import imagenet_probabilities
+    from animallift.recognize.species_map import species_scores
+
+    rgb = image.rgb
+    h, w = rgb.shape[:2]
+    box, mask = _locate(image, config)
+    crop = square_box(box, config.margin)
+    probs = imagenet_probabilities(rgb, tuple(int(v) for v in crop), config.flip, config.whole_frame)
+    species_probs, mass = species_scores(probs)
+    overridden = bool(config.species)
+    if overridden:
+        if config.species not in SPECIES:
+            raise InputError(f"recognize.species {config.species!r} is not one of {', '.join(SPECIES)}; "
+                             f"set e.g. --set recognize.species=cat, or \"\" to recognise it")
+        species_probs = np.eye(len(SPECIES), dtype=np.float32)[SPECIES.index(config.species)]
+    species = SPECIES[int(np.argmax(species_probs))]
+    top = np.argsort(-probs, kind="stable")[:5]
+    return Recognition(species_probs, breed_probabilities(probs, species), top.astype(np.int64),
+                       probs[top].astype(np.float32), mass, crop, np.asarray(box, np.float32),
+                       mask, overridden,
+                       config.min_animal_mass)
+
+
+def _locate(image, config: RecognizeConfig):
+    """(tight box x0, y0, x1, y1 in pixels, uint8 mask [H,W]): the user's bbox (with the found mask, for the
+    coat colours), else the photo's alpha when informative, else the estimated animal mask."""
+    from animallift.photo.mask import animal_mask, refine_mask
+    from animallift.preprocess import check_bbox
+
+    h, w = image.rgb.shape[:2]
+    if config.bbox is not None:
+        x0, y0, x1, y1 = check_bbox(config.bbox, w, h)
+        seed = np.zeros((h, w), np.float32)  # GrabCut seeded by the user's box; nothing outside it is animal
+        seed[int(y0):int(np.ceil(y1)), int(x0):int(np.ceil(x1))] = 1.0
+        soft, _ = refine_mask(image.rgb, seed)
+        soft = soft * seed
+        return (x0, y0, x1, y1), np.rint(np.clip(soft, 0, 1) * 255).astype(np.uint8)
+    found = animal_mask(image.rgb, alpha=image.mask)
+    return found.box, np.rint(np.clip(found.mask, 0, 1) * 255).astype(np.uint8)

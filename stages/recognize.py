@@ -1,0 +1,47 @@
+"""recognize: photo -> what the animal is (species, breeds, ImageNet top-5, confidence) and where (mask, crop).
+
+Domain code: :func:`animallift.recognize.recognition.recognize` — the frozen ImageNet classifier (trained on real
+photos) on the animal crop and the whole frame, its classes summed per species and per breed-table entry, and
+the animal mask of :mod:`animallift.photo.mask`. Every model stage crops to this stage's ``crop_box``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from animallift.engine.params import param
+from animallift.engine.stage import ImageInput, declare
+from animallift.stages._model import package_weight_files
+
+
+@dataclass(frozen=True)
+class RecognizeParams:
+    species: Literal["", "dog", "cat", "fox", "wolf", "bear", "lion"] = param(
+        "", "species of the asset; \"\": recognised from the photo")
+    bbox: tuple[float, float, float, float] | None = param(
+        None, "animal box x0, y0, x1, y1 in pixels of the upright photo; null: the alpha mask, else found")
+    margin: float = param(0.08, "border around the animal box, as a fraction of its longer side", ge=0.0, le=4.0)
+    flip: bool = param(True, "also classify the mirrored views")
+    whole_frame: bool = param(True, "also classify the whole frame, not only the animal crop")
+    min_animal_mass: float = param(0.25, "below this share of dog/cat/fox/wolf/bear/lion classes the run warns "
+                                         "that no such animal was recognised", ge=0.0, le=1.0)
+
+
+def recognize(p: RecognizeParams, *, image: ImageInput) -> dict[str, np.ndarray]:
+    from animallift.imaging import load_image
+    from animallift.recognize.recognition import RecognizeConfig, recognize as read_photo
+
+    cfg = RecognizeConfig(species=p.species, bbox=p.bbox, margin=p.margin, flip=p.flip, whole_frame=p.whole_frame,
+                          min_animal_mass=p.min_animal_mass)
+    return read_photo(load_image(image.path), cfg).to_arrays()
+
+
+DECLARATION = declare(stage="recognize", implementation="imagenet_recognize", version="1", inputs=("image",),
+                      params=RecognizeParams, codec="npz",
+                      code=("animallift.stages.recognize", "animallift.recognize", "animallift.photo",
+                            "animallift.imaging", "animallift.preprocess", "animallift.canon.breeds",
+                            "animallift.canon.morphology", "animallift.model.efficientnet",
+                            "animallift.model.encoders"),
+                      fn=recognize, files=package_weight_files)
