@@ -117,8 +117,9 @@ class AnimalLiftModel(nn.Module):
 
     @torch.no_grad()
     def sample_texture_latent(self, enc: EncoderOutput, steps: int | None = None, cfg_scale: float | None = None,
-                              seed: int = 0) -> torch.Tensor:
-        """-> z [B,C,h,w]: Euler flow sampling from noise (seeded), CFG batched; or one regression pass."""
+                              seed: int = 0, sampler: str = "euler") -> torch.Tensor:
+        """-> z [B,C,h,w]: flow sampling from noise (seeded; ``sampler`` euler | heun | midpoint), CFG batched; or
+        one regression pass."""
         ctx = enc.context()
         n = self.ae.latent_size
         shape = (self.ae.latent_channels, n, n)
@@ -127,7 +128,7 @@ class AnimalLiftModel(nn.Module):
         scale = self.cfg.flow.cfg_scale if cfg_scale is None else float(cfg_scale)
         if self.cfg.flow.cfg_dropout == 0.0:
             scale = 1.0  # trained without context dropout: the unconditional branch means nothing
-        return fm.sample(self.flow, ctx, shape, steps or self.cfg.flow.steps, scale, seed)
+        return fm.sample(self.flow, ctx, shape, steps or self.cfg.flow.steps, scale, seed, sampler)
 
     def _regress_latent(self, ctx: torch.Tensor) -> torch.Tensor:
         """Ablation "w/o flow matching": the same UNet maps (zeros, t=0, C) straight to z0."""

@@ -8,7 +8,7 @@ classification resize 256 + centre crop 224.
 Public:
   lite0_weights_path() -> Path                   the .pth inside site-packages (raises AnimalLiftError if missing)
   lite0_weights_sha256() -> str                  digest of that file (recorded in checkpoints instead of the weights)
-  load_efficientnet_lite0_imagenet() -> nn.Module   timm classifier, ImageNet weights, eval mode, logits [B,1000]
+  load_efficientnet_lite0_imagenet() -> nn.Module   Lite0 classifier (timm's layout, model/lite0.py), ImageNet weights, eval mode, logits [B,1000]
   imagenet_classify_preprocess(image) -> [B,3,224,224]  resize 256 (short side) + centre crop 224 + normalise
   EfficientNetLite0Encoder(EncoderConfig)        the encoder behind model/encoders.py's interface
 """
@@ -73,10 +73,11 @@ def _lite0_state_dict_for(model: nn.Module) -> dict[str, torch.Tensor]:
 
 
 def create_lite0(pretrained: bool = True, drop_rate: float = 0.2) -> nn.Module:
-    """timm `efficientnet_lite0` (with classifier); ImageNet weights loaded by position when `pretrained`."""
-    import timm
+    """EfficientNet-Lite0 (with classifier; timm's module tree, built without importing timm: model/lite0.py);
+    ImageNet weights loaded by position when `pretrained`."""
+    from .lite0 import EfficientNetLite0
 
-    model = timm.create_model("efficientnet_lite0", pretrained=False, drop_rate=drop_rate)
+    model = EfficientNetLite0(drop_rate=drop_rate)
     # The weights were trained with BatchNorm eps 1e-3 (TF convention); timm defaults to 1e-5.
     for mod in model.modules():
         if isinstance(mod, nn.BatchNorm2d):

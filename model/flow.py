@@ -1,4 +1,4 @@
-"""Rectified-flow matching with classifier-free guidance, and the Euler sampler.
+"""Rectified-flow matching with classifier-free guidance, and the Euler / Heun / midpoint samplers.
 
 Convention (paper): t ~ U(0,1), z_t = (1 - t) eps + t z0 (t = 0 is noise, t = 1 data), target v* = z0 - eps.
 Sampling integrates dz/dt = v from t = 0 to 1 with `steps` Euler steps. With guidance s the velocity is
@@ -86,10 +86,43 @@ def euler_sample(velocity: Callable[[torch.Tensor, torch.Tensor], torch.Tensor],
     return z
 
 
+@torch.no_grad()
+def heun_sample(velocity: Callable[[torch.Tensor, torch.Tensor], torch.Tensor], noise: torch.Tensor,
+                steps: int = 25) -> torch.Tensor:
+    """Heun's method (explicit trapezoid, 2nd order) on uniform steps: 2 velocity evaluations per step."""
+    z = noise
+    dt = 1.0 / steps
+    for i in range(steps):
+        t0 = torch.full((z.shape[0],), i * dt, device=z.device, dtype=z.dtype)
+        v0 = velocity(z, t0)
+        v1 = velocity(z + dt * v0, t0 + dt)
+        z = z + (0.5 * dt) * (v0 + v1)
+    return z
+
+
+@torch.no_grad()
+def midpoint_sample(velocity: Callable[[torch.Tensor, torch.Tensor], torch.Tensor], noise: torch.Tensor,
+                    steps: int = 25) -> torch.Tensor:
+    """The explicit midpoint method (2nd order) on uniform steps: 2 velocity evaluations per step."""
+    z = noise
+    dt = 1.0 / steps
+    for i in range(steps):
+        t0 = torch.full((z.shape[0],), i * dt, device=z.device, dtype=z.dtype)
+        v0 = velocity(z, t0)
+        z = z + dt * velocity(z + (0.5 * dt) * v0, t0 + 0.5 * dt)
+    return z
+
+
+SAMPLERS = {"euler": euler_sample, "heun": heun_sample, "midpoint": midpoint_sample}
+
+
 def sample(net: Velocity, ctx: torch.Tensor, shape: tuple[int, ...], steps: int = 50, cfg_scale: float = 3.0,
-           seed: int = 0) -> torch.Tensor:
+           seed: int = 0, sampler: str = "euler") -> torch.Tensor:
     """Draw z [B,*shape] for contexts ctx [B,Lc,D]: noise from torch.Generator(seed) (same seed -> same bytes on
-    one machine), then `steps` Euler steps of the guided velocity."""
+    one machine), then `steps` steps of the guided velocity with ``sampler`` (a SAMPLERS name; heun and
+    midpoint evaluate the network twice per step)."""
+    if sampler not in SAMPLERS:
+        raise ValueError(f"unknown sampler {sampler!r}; choose one of {', '.join(SAMPLERS)}")
     g = torch.Generator(device="cpu").manual_seed(int(seed))
     noise = torch.randn((ctx.shape[0], *shape), generator=g).to(device=ctx.device, dtype=ctx.dtype)
-    return euler_sample(_sampler_velocity(net, ctx, cfg_scale), noise, steps)
+    return SAMPLERS[sampler](_sampler_velocity(net, ctx, cfg_scale), noise, steps)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -13,7 +14,8 @@ from animallift.stages._model import (ModelParams, check_same_model, encoder_out
 
 @dataclass(frozen=True)
 class TextureFlowParams(ModelParams):
-    steps: int = param(50, "Euler steps of the flow sampler", ge=1, le=10000)
+    steps: int = param(50, "steps of the flow sampler (heun / midpoint: 2 network passes per step)", ge=1, le=10000)
+    sampler: Literal["euler", "heun", "midpoint"] = param("euler", "ODE integrator of the flow sampler")
     cfg_scale: float = param(3.0, "classifier-free guidance scale (1.0 = no guidance)", ge=0.0, le=100.0)
     seed: int = param(0, "seed of the initial noise", ge=0, le=2**63 - 1)
 
@@ -26,7 +28,8 @@ def texture_flow(p: TextureFlowParams, *, encode) -> dict[str, np.ndarray]:
     """-> z float32 [C,h,w] (the texture autoencoder's latent)."""
     check_same_model(p, encode, "texture_flow")
     model, _ = load_model(p)
-    z = model.sample_texture_latent(encoder_output(encode), steps=p.steps, cfg_scale=p.cfg_scale, seed=p.seed)
+    z = model.sample_texture_latent(encoder_output(encode), steps=p.steps, cfg_scale=p.cfg_scale, seed=p.seed,
+                                       sampler=p.sampler)
     return {"z": z[0].numpy().astype(np.float32), "model_id": np.asarray(encode["model_id"])}
 
 

@@ -6,9 +6,15 @@ from __future__ import annotations
 
 import numpy as np
 
+_CHUNK = 1 << 21  # (face, texel) candidate pairs evaluated at once: ~100 MB of temporaries
+
 
 def rasterize_uv(uv: np.ndarray, uv_faces: np.ndarray, res: int) -> tuple[np.ndarray, np.ndarray]:
-    """(face int64 [res,res] with -1 outside every chart, bary float32 [res,res,3])."""
+    """(face int64 [res,res] with -1 outside every chart, bary float32 [res,res,3]).
+
+    A texel inside several triangles (shared edges) belongs to the highest face index. Vectorised over every
+    (face, texel-of-its-bounding-box) pair; the arithmetic is the per-face loop's, so the bytes are the same.
+    """
     face = np.full((res, res), -1, dtype=np.int64)
     bary = np.zeros((res, res, 3), dtype=np.float32)
     # texel-space coordinates: x = u*res - 0.5 (column), y = (1 - v)*res - 0.5 (row)
@@ -19,17 +25,29 @@ def rasterize_uv(uv: np.ndarray, uv_faces: np.ndarray, res: int) -> tuple[np.nda
     a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
     den = (b[:, 1] - c[:, 1]) * (a[:, 0] - c[:, 0]) + (c[:, 0] - b[:, 0]) * (a[:, 1] - c[:, 1])
     eps = 1e-9
-    for f in np.flatnonzero(np.abs(den) > 1e-14):
-        ys = np.arange(lo[f, 1], hi[f, 1] + 1)
-        xs = np.arange(lo[f, 0], hi[f, 0] + 1)
-        X, Y = np.meshgrid(xs, ys)
+    faces = np.flatnonzero(np.abs(den) > 1e-14)
+    nx = hi[faces, 0] - lo[faces, 0] + 1
+    count = nx * (hi[faces, 1] - lo[faces, 1] + 1)
+    ends = np.cumsum(count)
+    start = 0
+    while start < len(faces):  # chunks of whole faces, in ascending face order
+        stop = max(start + 1, int(np.searchsorted(ends, (ends[start - 1] if start else 0) + _CHUNK, "right")))
+        fs, n = faces[start:stop], count[start:stop]
+        f = np.repeat(fs, n)
+        off = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
+        w_ = np.repeat(nx[start:stop], n)
+        X = lo[f, 0] + off % w_
+        Y = lo[f, 1] + off // w_
         w0 = ((b[f, 1] - c[f, 1]) * (X - c[f, 0]) + (c[f, 0] - b[f, 0]) * (Y - c[f, 1])) / den[f]
         w1 = ((c[f, 1] - a[f, 1]) * (X - c[f, 0]) + (a[f, 0] - c[f, 0]) * (Y - c[f, 1])) / den[f]
         w2 = 1.0 - w0 - w1
         inside = (w0 >= -eps) & (w1 >= -eps) & (w2 >= -eps)
-        if not inside.any():
-            continue
-        yy, xx = Y[inside], X[inside]
-        face[yy, xx] = f
-        bary[yy, xx] = np.stack([w0[inside], w1[inside], w2[inside]], axis=1)
+        f, t = f[inside], Y[inside] * res + X[inside]
+        # the highest face of each texel wins, as if the faces were drawn in order (later chunks: higher faces)
+        flat = face.reshape(-1)
+        flat[t] = -1
+        np.maximum.at(flat, t, f)
+        win = flat[t] == f
+        bary.reshape(-1, 3)[t[win]] = np.stack([w0[inside][win], w1[inside][win], w2[inside][win]], axis=1)
+        start = stop
     return face, bary

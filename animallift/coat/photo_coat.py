@@ -98,18 +98,20 @@ def _coat_texels(template, res: int) -> np.ndarray:
 
 @lru_cache(maxsize=64)
 def _candidates(template, species: str, breeds: tuple[str, ...], n_per_breed: int, seed: int, res: int = 64):
-    """((breed, seed) ids, their quantile curves [C,Q,3]) of low-resolution recipe coats of ``breeds``."""
-    from animallift.synth.texture import coat_texture
+    """((breed, seed) ids, their quantile curves [C,Q,3]) of low-resolution recipe coats of ``breeds``.
 
-    occ = template.uv_mask(res)
+    The default ones come from the committed table (:mod:`animallift.coat.candidates`: the same values, painted
+    once offline); the others are painted here."""
+    from animallift.coat import candidates as table
+
+    known = table.stored(template) if res == table.RES and seed == table.SEED else {}
     ids, curves = [], []
     for breed in breeds:
-        b_i = int.from_bytes(breed.encode()[:4].ljust(4, b"_"), "little") % 997  # seed stable per breed name
         for k in range(n_per_breed):
-            s = seed * 1000 + b_i * 17 + k
-            img, _ = coat_texture(template, species, breed, np.random.default_rng(s), res=res, detail=False)
+            s = table.candidate_seed(breed, k, seed)
+            c = known.get((species, breed, s))
             ids.append((breed, s))
-            curves.append(quantile_curves(srgb_to_lab(img[occ].astype(np.float64))))
+            curves.append(c if c is not None else table.paint_curves(template, species, breed, s, res))
     return tuple(ids), np.stack(curves)
 
 
