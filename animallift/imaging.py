@@ -1,7 +1,11 @@
 """Image files in and out, through OpenImageIO.
 
 Reading (:func:`load_image`): JPEG, PNG, TIFF, OpenEXR, WebP; 8/16-bit integer and half/float pixels; grey,
-grey+alpha, RGB, RGBA; EXIF orientation honoured. The result is display-referred sRGB float32 in [0, 1]:
+grey+alpha, RGB, RGBA; EXIF orientation honoured. Refused, each with one line naming the fix: missing, empty,
+undecodable, truncated or damaged files (decoder warnings count), more than $ANIMALLIFT_MAX_MEGAPIXELS
+(default 100) megapixels (checked from the header, before decoding) and, for photos, a shorter side under
+32 px, an aspect ratio over 8:1 and an alpha channel that is zero everywhere.
+The result is display-referred sRGB float32 in [0, 1]:
 scene-linear files (EXR) are clipped to [0, 1] and sRGB-encoded. Alpha is the animal mask: the image is
 composited over a neutral grey so what the model sees does not depend on the file's background.
 
@@ -10,7 +14,13 @@ atomically (temp file in the same folder, then ``os.replace``), so a reader neve
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
+import math
+import os
+import sys
+import tempfile
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -63,10 +73,67 @@ def srgb_decode(encoded: np.ndarray) -> np.ndarray:
     return np.where(x <= 0.04045, x / 12.92, np.power((x + 0.055) / 1.055, 2.4)).astype(np.float32)
 
 
-def _is_linear(buf: oiio.ImageBuf, file_format: str) -> bool:
+MIN_SIDE = 32
+"""Shortest side, pixels, of a photo that can hold an animal the model can read (its input is 64-518 px)."""
+MAX_ASPECT = 8.0
+"""Longest / shortest side above which a 'photo' is a strip (a banner, a scan line), not a picture of an animal."""
+DEFAULT_MAX_MEGAPIXELS = 100.0
+MAX_PIXELS_ENV = "ANIMALLIFT_MAX_MEGAPIXELS"
+"""Environment variable raising (or lowering) the pixel limit, in megapixels, checked from the file header
+before any pixel is decoded (a 30000² PNG is a 2.6 MB file but 10 GB of float pixels)."""
+_stderr_lock = threading.Lock()
+
+
+def max_pixels() -> int:
+    """The decode limit in pixels: $ANIMALLIFT_MAX_MEGAPIXELS (default 100) x 10^6."""
+    raw = os.environ.get(MAX_PIXELS_ENV, "").strip()
+    if not raw:
+        return int(DEFAULT_MAX_MEGAPIXELS * 1e6)
+    try:
+        mp = float(raw)
+    except ValueError:
+        mp = float("nan")
+    if not (math.isfinite(mp) and mp > 0):
+        raise InputError(f"{MAX_PIXELS_ENV}={raw!r} is not a positive number of megapixels; set e.g. "
+                         f"{MAX_PIXELS_ENV}=200 or unset it (default {DEFAULT_MAX_MEGAPIXELS:g})")
+    return int(mp * 1e6)
+
+
+@contextlib.contextmanager
+def _quiet_stderr(captured: list[str]):
+    """Collect what C libraries print on fd 2 meanwhile (libpng writes its errors there) into ``captured``;
+    lines that are not libpng's go back to stderr afterwards."""
+    with _stderr_lock:
+        try:
+            sys.stderr.flush()
+            saved = os.dup(2)
+        except (OSError, ValueError):
+            yield
+            return
+        with tempfile.TemporaryFile() as sink:
+            os.dup2(sink.fileno(), 2)
+            try:
+                yield
+            finally:
+                os.dup2(saved, 2)
+                os.close(saved)
+                sink.seek(0)
+                lines = sink.read().decode(errors="replace").splitlines()
+        captured += [ln for ln in lines if ln.startswith("libpng")]
+        rest = [ln for ln in lines if not ln.startswith("libpng")]
+        if rest:
+            os.write(2, ("\n".join(rest) + "\n").encode())
+
+
+def _first(msg: str) -> str:
+    lines = [ln.strip() for ln in (msg or "").strip().splitlines() if ln.strip()]
+    return lines[0] if lines else ""
+
+
+def _is_linear(spec: oiio.ImageSpec, file_format: str) -> bool:
     """Whether pixels are scene-linear: OIIO's colour-space tag when set ("lin_srgb", "ACEScg" → yes;
     "srgb_rec709_scene" → no), otherwise by convention (EXR is linear, the other formats display-referred)."""
-    colorspace = buf.spec().get_string_attribute("oiio:ColorSpace", "").lower()
+    colorspace = spec.get_string_attribute("oiio:ColorSpace", "").lower()
     if colorspace.startswith("lin") or "linear" in colorspace or "acescg" in colorspace:
         return True
     if colorspace:
@@ -74,29 +141,102 @@ def _is_linear(buf: oiio.ImageBuf, file_format: str) -> bool:
     return file_format == "openexr"
 
 
-def load_image(path: str | Path) -> LoadedImage:
-    """Read an image file into a :class:`LoadedImage`; raises :class:`InputError` with a one-line fix."""
+def _reorient(pixels: np.ndarray, orientation: int) -> np.ndarray:
+    """Undo EXIF orientation (1-8) on [H,W,C] pixels: the result is the photo as it should be displayed."""
+    ops = {1: lambda a: a, 2: lambda a: a[:, ::-1], 3: lambda a: a[::-1, ::-1], 4: lambda a: a[::-1],
+           5: lambda a: a.transpose(1, 0, 2), 6: lambda a: np.rot90(a, -1), 7: lambda a: np.rot90(a[:, ::-1], -1),
+           8: lambda a: np.rot90(a, 1)}
+    return np.ascontiguousarray(ops.get(orientation, ops[1])(pixels))
+
+
+@dataclass(frozen=True)
+class ImageHeader:
+    """What the file header says (nothing decoded): upright width/height (EXIF orientation applied), channel
+    count, OIIO format name and EXIF orientation."""
+    width: int
+    height: int
+    channels: int
+    file_format: str
+    orientation: int
+
+
+def probe_image(path: str | Path, *, photo: bool = True) -> ImageHeader:
+    """Check an image file from its header only — exists, is a regular non-empty file, decodable format,
+    supported, under :func:`max_pixels`; with ``photo`` also at least :data:`MIN_SIDE` px and at most
+    :data:`MAX_ASPECT`:1 — and return its :class:`ImageHeader`; InputError with a one-line fix otherwise."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise InputError(f"image '{path}' does not exist; check the path")
-    buf = oiio.ImageBuf(str(path))
-    if buf.has_error or not buf.read(0, 0, True, oiio.FLOAT):
-        msg = buf.geterror().strip().splitlines()
-        raise InputError(f"cannot read image '{path}' ({msg[0] if msg else 'unknown format'}); {_FIX}")
-    file_format = buf.file_format_name
+    if path.is_dir():
+        raise InputError(f"image '{path}' is a directory, not an image file; give the path of a photo")
+    if not path.is_file():
+        raise InputError(f"image '{path}' is not a regular file; give the path of a photo")
+    try:
+        size = path.stat().st_size
+        with open(path, "rb"):
+            pass
+    except OSError as exc:
+        raise InputError(f"image '{path}' cannot be opened ({exc.strerror}); check its permissions") from None
+    if size == 0:
+        raise InputError(f"image '{path}' is empty (0 bytes); {_FIX}")
+    captured: list[str] = []
+    with _quiet_stderr(captured):
+        inp = oiio.ImageInput.open(str(path))
+        err = oiio.geterror() if inp is None else ""
+        if inp is not None:
+            spec, file_format = inp.spec(), inp.format_name()
+            inp.close()
+    if inp is None:
+        why = _first(err) or _first(chr(10).join(captured)) or "unknown format"
+        raise InputError(f"cannot read image '{path}' ({why}); {_FIX}")
     if file_format not in SUPPORTED_FORMATS:
         raise InputError(f"image '{path}' is {file_format}, which is not supported; {_FIX}")
-    spec = buf.spec()
     orientation = spec.get_int_attribute("Orientation", 1)
-    if orientation != 1:
-        buf = oiio.ImageBufAlgo.reorient(buf)  # undo EXIF orientation: the model wants the photo upright
-        if buf.has_error:
-            raise InputError(f"cannot reorient image '{path}' ({buf.geterror()}); {_FIX}")
-    pixels = np.asarray(buf.get_pixels(oiio.FLOAT), dtype=np.float32)
+    w, h = (spec.height, spec.width) if orientation in (5, 6, 7, 8) else (spec.width, spec.height)
+    limit = max_pixels()
+    if w * h > limit:
+        raise InputError(f"image '{path}' is {w}x{h} = {w * h / 1e6:.0f} megapixels, above the limit of "
+                         f"{limit / 1e6:g}; downscale it, or raise the limit with "
+                         f"{MAX_PIXELS_ENV}={math.ceil(w * h / 1e6)}")
+    if photo and min(w, h) < MIN_SIDE:
+        raise InputError(f"image '{path}' is {w}x{h} pixels, too small to show an animal (the shorter side "
+                         f"must be at least {MIN_SIDE} px); use a larger photo")
+    if photo and max(w, h) > MAX_ASPECT * min(w, h):
+        raise InputError(f"image '{path}' is {w}x{h} pixels, a {max(w, h) / min(w, h):.0f}:1 strip, not a photo "
+                         f"of an animal (at most {MAX_ASPECT:g}:1); crop it around the animal")
+    return ImageHeader(w, h, spec.nchannels, file_format, orientation)
+
+
+def load_image(path: str | Path, *, photo: bool = True) -> LoadedImage:
+    """Read an image file into a :class:`LoadedImage`; raises :class:`InputError` with a one-line fix.
+
+    Checked before decoding: :func:`probe_image`. Checked while decoding: any decoder error or warning (a
+    truncated JPEG decodes with a grey bottom and only a warning) is an error. With ``photo`` (the default: a
+    photo of an animal for the pipeline) an alpha channel that is zero everywhere is an error too — the mask
+    says there is no animal. ``photo=False`` reads any image (textures, tests)."""
+    path = Path(path)
+    header = probe_image(path, photo=photo)
+    captured: list[str] = []
+    with _quiet_stderr(captured):
+        oiio.geterror()
+        inp = oiio.ImageInput.open(str(path))
+        pixels, err = None, oiio.geterror()
+        if inp is not None:
+            spec = inp.spec()
+            pixels = inp.read_image(oiio.FLOAT)
+            err = inp.geterror() or oiio.geterror()
+            inp.close()
+    err = err or chr(10).join(captured)
+    if pixels is None or err:
+        raise InputError(f"image '{path}' is damaged or truncated ({_first(err) or 'decoder error'}); "
+                         f"re-export or re-download it")
+    file_format, orientation = header.file_format, header.orientation
+    pixels = np.asarray(pixels, dtype=np.float32)
     if pixels.ndim == 2:
         pixels = pixels[..., None]
     if pixels.ndim == 4:  # volume images: take the first slice
         pixels = pixels[0]
+    pixels = _reorient(pixels, orientation)  # undo EXIF orientation: the model wants the photo upright
     names = [n.upper() for n in spec.channelnames]
     alpha_idx = spec.alpha_channel if spec.alpha_channel >= 0 else (names.index("A") if "A" in names else -1)
     colour = [i for i in range(pixels.shape[2]) if i != alpha_idx][:3]
@@ -106,10 +246,13 @@ def load_image(path: str | Path) -> LoadedImage:
     if rgb.shape[2] < 3:  # grey (or grey + something): replicate
         rgb = np.repeat(rgb[..., :1], 3, axis=2)
     rgb = np.nan_to_num(rgb, nan=0.0, posinf=1.0, neginf=0.0)
-    linear = _is_linear(buf, file_format)
+    linear = _is_linear(spec, file_format)
     mask = None
     if alpha_idx >= 0:
         mask = np.clip(np.nan_to_num(pixels[..., alpha_idx]), 0.0, 1.0).astype(np.float32)
+        if photo and float(mask.max()) < 0.5 / 255:
+            raise InputError(f"image '{path}' has an alpha channel that is transparent everywhere: the mask says "
+                             f"there is no animal; fix the alpha (animal opaque) or save the photo without it")
         # OIIO hands out associated (premultiplied) alpha for every format: over = c + (1 - a)·bg
         bg = srgb_decode(np.float32(BACKGROUND)) if linear else np.float32(BACKGROUND)
         rgb = rgb + (1.0 - mask[..., None]) * bg

@@ -3,11 +3,15 @@
 Every model stage (encode, geometry, fur, texture_flow, ae_decode) names the same checkpoint; pipeline.yaml
 shares the values through one YAML anchor (``&model``). The encode output carries a digest of the model it
 came from, and the head stages refuse features of another model (mixing checkpoints is silently wrong).
+
+The network is loaded once per process and shared by every model stage and every photo of a batch: the
+cache is keyed on the model id (the digest of the checkpoint's bytes, or of config + seed), not on the path,
+so a long-lived worker whose checkpoint folder is retrained in place loads the new network.
 """
 from __future__ import annotations
 
-import functools
 import importlib.util
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,16 +19,19 @@ import numpy as np
 
 from animallift.engine.params import param
 
-CODE = ("animallift.stages._model", "animallift.model", "animallift.canon")
-"""Source that every model stage's output depends on (network code, template)."""
+CODE: tuple[str, ...] = ()
+"""Extra code-digest modules of the model stages: none — the digest follows each stage module's imports
+(this module, animallift.model, animallift.canon, ...); kept so declarations that splat it still work."""
 
 
 @dataclass(frozen=True)
 class ModelParams:
     checkpoint: str = param("", "checkpoint directory (model.safetensors + config.json); empty: random init "
                                 "from `config` with `init_seed` (tests, smoke runs)", file=True)
-    config: str = param("", "model config YAML, used only when checkpoint is empty", file=True)
-    init_seed: int = param(0, "torch seed of the random initialisation when checkpoint is empty")
+    config: str = param("", "model config YAML, used only when checkpoint is empty (not in the key otherwise)",
+                        file=True, ignored_if_set="checkpoint")
+    init_seed: int = param(0, "torch seed of the random initialisation when checkpoint is empty", ge=0,
+                           le=2**63 - 1, ignored_if_set="checkpoint")
 
 
 def package_weight_files(p: ModelParams) -> dict[str, str]:
@@ -56,8 +63,14 @@ def check_same_model(p: ModelParams, encode: dict, stage: str) -> None:
                               "checkpoint/config/init_seed (the &model anchor in pipeline.yaml)")
 
 
-@functools.lru_cache(maxsize=2)
-def _load(checkpoint: str, config: str, init_seed: int):
+_MODELS: dict[str, tuple] = {}
+_MODELS_LOCK = threading.Lock()
+_MAX_MODELS = 2
+LOADS = {"count": 0}
+"""How many networks this process has built (tests check that a batch loads one)."""
+
+
+def _build(p: ModelParams):
     import torch
 
     from animallift.canon.template import load_template
@@ -66,20 +79,27 @@ def _load(checkpoint: str, config: str, init_seed: int):
 
     torch.set_num_threads(1)
     template = load_template()
-    if checkpoint:
-        model = load_checkpoint(checkpoint, template)
+    if p.checkpoint:
+        model = load_checkpoint(p.checkpoint, template)
     else:
-        if not config:
+        if not p.config:
             raise AnimalLiftError("model stages need params.checkpoint (a trained model) or params.config "
                                   "(random init); set them in pipeline.yaml")
-        torch.manual_seed(init_seed)
-        model = build_model(load_config(config), template)
+        torch.manual_seed(p.init_seed)
+        model = build_model(load_config(p.config), template)
+    LOADS["count"] += 1
     return model.eval(), template
 
 
 def load_model(p: ModelParams):
-    """(model in eval mode, canonical template), cached per process and per (checkpoint, config, seed)."""
-    return _load(p.checkpoint, p.config, p.init_seed)
+    """(model in eval mode, canonical template), built once per process per model id (:func:`model_id`)."""
+    ident = model_id(p).tobytes().hex()
+    with _MODELS_LOCK:  # threads scheduler: one build, the other stages wait for it
+        if ident not in _MODELS:
+            while len(_MODELS) >= _MAX_MODELS:
+                _MODELS.pop(next(iter(_MODELS)))
+            _MODELS[ident] = _build(p)
+        return _MODELS[ident]
 
 
 def encoder_output(encode: dict):

@@ -135,7 +135,7 @@ def _unassoc_config():
 
 def test_write_png_float_16bit_and_exr(tmp_path):
     a = np.random.default_rng(0).random((5, 6, 3)).astype(np.float32)
-    back = load_image(write_png(tmp_path / "f16.png", a, bits=16)).rgb
+    back = load_image(write_png(tmp_path / "f16.png", a, bits=16), photo=False).rgb
     assert np.abs(back - a).max() < 1e-4
     depth = np.full((4, 5), np.inf, np.float32)
     depth[1:3, 1:4] = 2.5

@@ -1,69 +1,66 @@
-"""``pipeline clean``: remove leftovers, corrupt entries and (on request) unreferenced or all entries."""
+"""``pipeline clean``: remove leftovers of dead runs, corrupt entries and (on request) unreferenced or all entries.
+
+Only ever deletes inside an artifacts store of ours: a folder with the ``.animallift-store`` marker, or one with
+the strict layout of a store made before the marker existed (then it is adopted: the marker is written). Any
+other folder is refused with one line (exit 2) and nothing is deleted. Inside a store only paths named like
+ours go (``<stage>/<64-hex key>``, ``_runs``, ``_digests``, temporary ``.tmp-/.scratch-/.trash-`` folders);
+anything else is listed as unknown and left alone.
+"""
 from __future__ import annotations
 
-import os
-import shutil
-import time
-import uuid
+from pathlib import Path
 
 from animallift.engine.cli_support import add_cache_args, human_bytes, open_store
-
-_LEFTOVER_AGE_S = 3600  # a younger temp dir may belong to a run in progress
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("clean", help="remove leftovers, corrupt and (optionally) unused cache entries",
-                              description="Default: temp dirs older than an hour and corrupt entries. "
+                              description="Default: temporary folders of dead runs and corrupt entries. "
                                           "--unreferenced: also entries no image's last run uses. "
-                                          "--stage S: every entry of S. --all: the whole cache.")
+                                          "--stage S: every entry of S. --all: every entry of the cache. "
+                                          "Refuses a folder that is not an AnimalLift artifacts store.")
     add_cache_args(p)
     p.add_argument("--stage", action="append", default=[], metavar="S", help="remove every entry of stage S")
     p.add_argument("--unreferenced", action="store_true", help="remove entries not used by any last run")
-    p.add_argument("--all", action="store_true", help="remove the whole cache")
+    p.add_argument("--all", action="store_true", help="remove every entry, the run index and digest cache")
     p.add_argument("--dry", action="store_true", help="list what would be removed")
     p.set_defaults(func=main)
 
 
-def _size(path) -> int:
-    return sum(f.stat().st_size for f in path.rglob("*") if f.is_file()) if path.is_dir() else 0
-
-
-def _remove(p) -> None:
-    """Rename aside first, so a concurrent reader sees an entry either whole or absent, never half-deleted."""
-    if not p.is_dir():
-        p.unlink(missing_ok=True)
-        return
-    trash = p.parent / f".trash-{uuid.uuid4().hex}"
-    try:
-        os.rename(p, trash)
-    except OSError:
-        trash = p
-    shutil.rmtree(trash, ignore_errors=True)
+def _size(path: Path) -> int:
+    if path.is_symlink() or not path.is_dir():
+        return path.lstat().st_size if path.exists() or path.is_symlink() else 0
+    return sum(f.lstat().st_size for f in path.rglob("*") if f.is_file())
 
 
 def main(args) -> int:
+    from animallift.engine.store import DIGESTS_DIR, RUNS_DIR
+
     store = open_store(args)
-    if not store.root.is_dir():
-        print(f"cache {store.root} does not exist; nothing to clean")
+    kind = store.require_ours()  # one line, exit 2, nothing deleted: not a store of ours
+    if kind == "empty":
+        print(f"cache {store.root} is empty or does not exist; nothing to clean")
         return 0
-    victims = []
+    if kind == "legacy" and not args.dry:
+        store.prepare_write()  # adopt the store made before the marker (writes .animallift-store)
+    victims = list(store.dead_leftovers())
+    used = {(s, k) for r in store.runs() for s, k in r.get("stages", {}).items()}
+    for stage in store.stages():
+        for key in store.keys(stage):
+            entry, _ = store.check(stage, key)
+            if args.all or entry is None or stage in args.stage or (args.unreferenced and (stage, key) not in used):
+                victims.append(store.entry_dir(stage, key))
     if args.all:
-        victims = [p for p in store.root.iterdir()]
-    else:
-        now = time.time()
-        victims += [p for p in store.leftovers() if args.stage or now - p.stat().st_mtime > _LEFTOVER_AGE_S]
-        used = {(s, k) for r in store.runs() for s, k in r.get("stages", {}).items()}
-        for stage in store.stages():
-            for key in store.keys(stage):
-                entry, _ = store.check(stage, key)
-                if entry is None or stage in args.stage or (args.unreferenced and (stage, key) not in used):
-                    victims.append(store.entry_dir(stage, key))
+        victims += [store.root / d for d in (RUNS_DIR, DIGESTS_DIR) if (store.root / d).is_dir()]
     freed = 0
     for p in victims:
-        size = _size(p) if p.is_dir() else p.stat().st_size
+        size = _size(p)
         freed += size
         print(f"{'would remove' if args.dry else 'removed'} {p} ({human_bytes(size)})")
         if not args.dry:
-            _remove(p)
+            store.remove(p)
     print(f"{'would free' if args.dry else 'freed'} {human_bytes(freed)} in {len(victims)} path(s)")
+    unknown = list(store.unknown())
+    if unknown:
+        print(f"left {len(unknown)} path(s) that are not cache entries (not ours to delete), e.g. {unknown[0]}")
     return 0

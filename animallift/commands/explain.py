@@ -19,8 +19,11 @@ def register(subparsers) -> None:
 def main(args) -> int:
     from animallift.engine.explain import explain
     from animallift.engine.plan import image_input
+    from animallift.imaging import load_image
 
-    items = explain(open_spec(args), image_input(args.image), open_store(args))
+    spec, store = open_spec(args), open_store(args)
+    load_image(args.image)  # an undecodable photo is an error here too, not a plan for it
+    items = explain(spec, image_input(args.image, store.digests), store)
     if args.json:
         print(json.dumps([{"name": e.stage, "cached": e.cached, "key": e.key, "reasons": e.reasons}
                           for e in items], indent=1))

@@ -19,11 +19,13 @@ def main(args) -> int:
     store = open_store(args)
     if args.images:
         from animallift.engine.plan import image_input, plan_image
+        from animallift.imaging import load_image
 
         spec = open_spec(args)
         rows = []
         for img in args.images:
-            plan = plan_image(spec, image_input(img), store)
+            load_image(img)
+            plan = plan_image(spec, image_input(img, store.digests), store)
             rows.append({"image": img, "stages": {p.name: ("cached" if p.status == "cached" else p.reason)
                                                   for p in plan.stages.values()}})
         if args.json:
@@ -46,17 +48,25 @@ def main(args) -> int:
             size += sum(v["size"] for v in entry.manifest.get("payload", {}).values())
         summary.append({"stage": stage, "entries": n, "bytes": size})
     leftovers = [str(p) for p in store.leftovers()]
+    unknown = [str(p) for p in store.unknown()]
     runs = store.runs()
     if args.json:
         print(json.dumps({"root": str(store.root), "stages": summary, "corrupt": corrupt,
-                          "leftovers": leftovers, "images": len(runs)}, indent=1))
+                          "leftovers": leftovers, "unknown": unknown, "kind": store.kind(),
+                          "images": len(runs)}, indent=1))
         return 0
-    print(f"cache {store.root}")
+    kind = store.kind()
+    print(f"cache {store.root}" + {"store": "", "empty": " (empty)", "legacy": " (a store from before the marker)",
+                                   "foreign": " (NOT an AnimalLift artifacts store: nothing will be written or "
+                                              "deleted there)"}[kind])
     if not summary:
         print("  (empty)")
     for s in summary:
         print(f"  {s['stage']:<15} {s['entries']:>4} entries  {human_bytes(s['bytes']):>10}")
-    print(f"  {len(runs)} image(s) in the run index; {len(leftovers)} leftover temp dir(s)")
+    print(f"  {len(runs)} image(s) in the run index; {len(leftovers)} leftover temp dir(s)"
+          + (" (`pipeline doctor` tells which belong to dead runs)" if leftovers else ""))
+    if unknown and kind != "foreign":
+        print(f"  {len(unknown)} path(s) that are not ours, e.g. {unknown[0]}")
     for c in corrupt:
         print(f"  corrupt: {c}")
     return 0

@@ -55,7 +55,7 @@ def explain(spec: PipelineSpec, image: ImageInput, store: Store) -> list[Explana
     last = store.last_run(image.digest) or {}
     prev_keys = last.get("stages", {})
     out = []
-    for name, (key, ing, code_files) in stage_keys(spec, image).items():
+    for name, (key, ing, code_files) in stage_keys(spec, image, store.digests).items():
         entry, reason = store.check(name, key)
         if entry is not None:
             out.append(Explanation(name, key, True, []))

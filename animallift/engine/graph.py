@@ -3,10 +3,13 @@
 Each computing stage is a node: check the store again (a concurrent run may have filled it) → hit: load;
 miss: compute + store. Cached values that a computing stage needs are load nodes. Node functions never raise:
 a failure becomes a ``failed`` record and its consumers ``skipped``, so one failing image never loses the
-others. Dask keys are ``<stage>-<cache key>``, so identical work across images is done once.
+others. Dask keys are ``<stage>-<cache key>``, so identical work across images is done once. The graph uses
+dask's documented graph format (a dict of ``(callable, *args)`` tuples whose string args name other keys); the
+job travels inside a ``functools.partial``, so dask never looks into it for keys.
 """
 from __future__ import annotations
 
+import functools
 import os
 import shutil
 import time
@@ -14,14 +17,12 @@ import traceback
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from dask._task_spec import Task, TaskRef
-
-from animallift.engine.errors import CorruptEntryError
+from animallift.engine.errors import CorruptEntryError, PipelineError
 from animallift.engine.plan import ImagePlan
 from animallift.engine.spec import PipelineSpec
 from animallift.engine.stage import IMAGE, ImageInput, StageContext, StageDecl
-from animallift.engine.store import Store, library_versions
-from animallift.errors import InputError
+from animallift.engine.store import Store, io_problem, library_versions
+from animallift.errors import AnimalLiftError
 
 
 @dataclass
@@ -34,7 +35,7 @@ class StageRecord:
     key: str
     reason: str = ""
     error: str = ""
-    user_error: bool = False  # the stage refused its input (InputError): one line, no traceback, exit code 2
+    user_error: bool = False  # a one-line AnimalLiftError (bad input, checkpoint, full cache): no traceback, exit 2
     outputs: dict[str, str] = field(default_factory=dict)  # published label -> absolute path in the store
     asset_dir: str = ""
 
@@ -118,8 +119,16 @@ def run_node(job: NodeJob, *upstream: Output) -> Output:
         return Output(value, rec)
     except CorruptEntryError as exc:
         return Output(None, StageRecord(job.stage, "corrupt", time.perf_counter() - t0, job.key, exc.reason))
-    except InputError as exc:  # bad input or parameter: the message names the problem and the fix
+    except AnimalLiftError as exc:  # bad input, checkpoint or parameter: the message names problem and fix
         return Output(None, StageRecord(job.stage, "failed", time.perf_counter() - t0, job.key, str(exc),
+                                        user_error=True))
+    except OSError as exc:
+        if exc.errno is None or not _writing(exc, store):
+            err = f"{type(exc).__name__}: {exc}"
+            return Output(None, StageRecord(job.stage, "failed", time.perf_counter() - t0, job.key, err,
+                                            traceback.format_exc(limit=8)))
+        msg = io_problem(exc, f"cache {store.root}", "free space or pass --artifacts with a writable folder")
+        return Output(None, StageRecord(job.stage, "failed", time.perf_counter() - t0, job.key, msg,
                                         user_error=True))
     except Exception as exc:  # a stage failure is data: report it, let other images go on
         err = f"{type(exc).__name__}: {exc}"
@@ -130,13 +139,22 @@ def run_node(job: NodeJob, *upstream: Output) -> Output:
             shutil.rmtree(scratch, ignore_errors=True)
 
 
+def _writing(exc: OSError, store: Store) -> bool:
+    """Whether an OSError is the store's disk refusing a write (full, read-only), not a stage's bug."""
+    import errno
+
+    codes = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EACCES, errno.EPERM}
+    name = str(getattr(exc, "filename", "") or "")
+    return exc.errno in codes and (not name or name.startswith(str(store.root)))
+
+
 def record_of(out: Output) -> StageRecord:
     return out.record
 
 
 def build_graph(spec: PipelineSpec, plans: list[ImagePlan], store: Store) -> tuple[dict, list[list[str]]]:
     """(dask graph, per image: the record keys to gather in stage order)."""
-    dsk: dict[str, Task] = {}
+    dsk: dict[str, tuple] = {}
     wanted: list[list[str]] = []
     for plan in plans:
         keys = []
@@ -151,10 +169,10 @@ def build_graph(spec: PipelineSpec, plans: list[ImagePlan], store: Store) -> tup
                           dict(sp.ingredients, code_files=sp.code_files, inputs=dict(st.inputs),
                                image_path=plan.image.path),
                           mode, sp.reason.startswith("forced"), sp.publish, plan.image, sp.reason)
-            refs = [TaskRef(dask_key(src, plan.stages[src].key)) for _, src in srcs] if mode == "compute" else []
+            refs = [dask_key(src, plan.stages[src].key) for _, src in srcs] if mode == "compute" else []
             dk = dask_key(name, sp.key)
-            dsk[dk] = Task(dk, run_node, job, *refs)
-            dsk[record_key(name, sp.key)] = Task(record_key(name, sp.key), record_of, TaskRef(dk))
+            dsk[dk] = (functools.partial(run_node, job), *refs)
+            dsk[record_key(name, sp.key)] = (record_of, dk)
             keys.append(record_key(name, sp.key))
         wanted.append(keys)
     return dsk, wanted
@@ -217,7 +235,11 @@ def _run_distributed(dsk, keys, address, on_record, progress, n_workers):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
     else:
-        client = Client(address)
+        try:
+            client = Client(address)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise PipelineError(f"--scheduler {address}: cannot reach a dask scheduler there ({type(exc).__name__}); "
+                                f"start one (`dask scheduler`) or use --scheduler local|sync") from None
     try:
         futures = client.get(dsk, keys, sync=False)
         by_future = dict(zip(futures, keys))

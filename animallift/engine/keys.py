@@ -1,24 +1,28 @@
 """Cache keys: sha256 of the canonical JSON of every ingredient of a stage's output (a Merkle chain).
 
-Ingredients: stage, implementation, version, code digest, the params dataclass as sorted JSON (file params
+Ingredients: stage, implementation, version, code digest (the stage module and its transitive ``animallift.*``
+imports, source without comments/docstrings: :func:`code_digest`), the params dataclass as sorted JSON (file params
 replaced by the digest of their bytes), the keys of the upstream stages (the input image enters as the sha256
 of its file bytes) and the digests of declared files (model weights, configs). Paths, mtimes and live Python
 objects never enter a key. Changing this recipe changes every key: bump KEY_SCHEMA and the golden-key test.
 """
 from __future__ import annotations
 
+import ast
 import hashlib
 import importlib.util
 import json
 import os
+import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from animallift.engine.errors import DeclarationError, SpecError
 
-KEY_SCHEMA = 1
+KEY_SCHEMA = 2  # 2: code digests follow the stage module's imports and hash normalised source
 _CHUNK = 1 << 20
-_file_cache: dict[tuple[str, int, int], str] = {}
+_memo: dict[tuple, Any] = {}
+_RACY_S = 2.0  # a file modified this recently may change again within one mtime tick: never cache its digest
 
 
 def canonical_json(obj: Any) -> str:
@@ -30,27 +34,93 @@ def sha256_bytes(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
-def file_digest(path: str | os.PathLike) -> str:
-    """sha256 of a file's bytes (memoised per process on path, size and mtime_ns)."""
+def raw_file_digest(path: str | os.PathLike) -> str:
+    """sha256 of a file's bytes, read now (no cache: for verification)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        while chunk := fh.read(_CHUNK):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _ident(path: str | os.PathLike) -> tuple:
     st = os.stat(path)
-    memo = (os.path.abspath(path), st.st_size, st.st_mtime_ns)
-    if memo not in _file_cache:
-        h = hashlib.sha256()
-        with open(path, "rb") as fh:
-            while chunk := fh.read(_CHUNK):
-                h.update(chunk)
-        _file_cache[memo] = h.hexdigest()
-    return _file_cache[memo]
+    return (os.path.abspath(path), st.st_size, st.st_mtime_ns, st.st_ino, st.st_dev, st.st_ctime_ns)
 
 
-def tree_digest(path: str | os.PathLike) -> str:
+class DigestCache:
+    """Digests of files that do not change between runs (weights, checkpoints, source), kept in a folder of the
+    artifacts store: one small JSON file per (kind, path) holding the file's identity — path, size, mtime_ns,
+    inode, device, ctime_ns — and the value. A lookup whose identity differs in any field, a file modified in
+    the last 2 s, an unreadable record: computed again from the bytes. A read-only store just recomputes.
+    """
+
+    def __init__(self, directory: str | os.PathLike | None, writable: Callable[[], bool] = lambda: True):
+        self.directory = Path(directory) if directory else None
+        self._writable_fn, self._writable = writable, None
+
+    def get(self, path: str | os.PathLike, kind: str, compute: Callable[[Path], Any]) -> Any:
+        ident = _ident(path)
+        memo = (kind, ident)
+        if memo in _memo:
+            return _memo[memo]
+        record = None
+        if self.directory is not None:
+            record = self.directory / f"{sha256_bytes(f'{kind}:{ident[0]}'.encode())[:32]}.json"
+            try:
+                data = json.loads(record.read_text())
+                if data.get("ident") == list(ident) and data.get("kind") == kind:
+                    _memo[memo] = data["value"]
+                    return data["value"]
+            except (OSError, ValueError, AttributeError, KeyError):
+                pass
+        value = compute(Path(path))
+        if _ident(path) != ident:  # changed while reading: do not remember either version
+            return value
+        if time.time() - ident[2] / 1e9 > _RACY_S:
+            _memo[memo] = value
+            if record is not None and self._can_write():
+                self._save(record, {"kind": kind, "ident": list(ident), "value": value})
+        return value
+
+    def _can_write(self) -> bool:
+        if self._writable is None:
+            self._writable = bool(self._writable_fn())
+        return self._writable
+
+    def _save(self, record: Path, data: dict) -> None:
+        from animallift.engine.owner import token
+
+        tmp = record.parent / f".{record.name}.{token()}.tmp"
+        try:
+            record.parent.mkdir(parents=True, exist_ok=True)
+            with open(tmp, "x") as fh:
+                fh.write(canonical_json(data))
+            os.replace(tmp, record)
+        except OSError:  # read-only or full: the cache is an optimisation
+            try:
+                tmp.unlink(missing_ok=True)
+            except OSError:
+                pass
+
+
+_NO_CACHE = DigestCache(None)
+
+
+def file_digest(path: str | os.PathLike, cache: DigestCache | None = None) -> str:
+    """sha256 of a file's bytes, memoised per process (and in ``cache`` across processes) on the file's
+    identity (path, size, mtime_ns, inode, device, ctime_ns)."""
+    return (cache or _NO_CACHE).get(path, "sha256", raw_file_digest)
+
+
+def tree_digest(path: str | os.PathLike, cache: DigestCache | None = None) -> str:
     """Digest of a file, or of a directory as sorted (relative path, file digest) pairs (hidden files skipped)."""
     p = Path(path)
     if p.is_file():
-        return file_digest(p)
+        return file_digest(p, cache)
     if not p.is_dir():
         raise SpecError(f"{p}: no such file or directory (needed for a cache key)")
-    items = [(f.relative_to(p).as_posix(), file_digest(f)) for f in sorted(p.rglob("*"))
+    items = [(f.relative_to(p).as_posix(), file_digest(f, cache)) for f in sorted(p.rglob("*"))
              if f.is_file() and not any(part.startswith(".") for part in f.relative_to(p).parts)]
     return sha256_bytes(canonical_json(items).encode())
 
@@ -61,7 +131,7 @@ def module_source(dotted: str) -> Path:
     head = ".".join(parts[:2])  # find_spec("a.b") imports only "a" (cheap); deeper levels are walked on disk
     try:
         spec = importlib.util.find_spec(head)
-    except ModuleNotFoundError:
+    except (ModuleNotFoundError, ValueError):  # ValueError: __main__ and other modules without a spec
         spec = None
     if spec is None or spec.origin is None:
         raise DeclarationError(f"code module {dotted!r}: {head!r} not found")
@@ -81,11 +151,99 @@ def module_source(dotted: str) -> Path:
     return target
 
 
-def code_digest(modules: tuple[str, ...]) -> tuple[str, dict[str, str]]:
-    """(digest, {module or module/relative file: sha256}) over the source of ``modules``.
+FOLLOW = ("animallift",)
+"""Top-level packages whose imports code digests follow (third-party code is versioned by the manifest's
+library versions, not hashed)."""
+NOT_FOLLOWED = ("animallift.engine",)
+"""Imports not followed into code digests: the engine's own changes are versioned by KEY_SCHEMA and
+MANIFEST_SCHEMA (a stage that depends on engine behaviour names the module in ``code=``)."""
 
-    A package counts with every .py below it, so editing any file of ``animallift.model`` changes the key of
-    the stages that declare it. The mapping goes in the manifest (``explain`` names the changed files).
+
+def _strip_docstrings(tree: ast.AST) -> ast.AST:
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+                    and isinstance(body[0].value.value, str):
+                node.body = body[1:] or [ast.Pass()]
+    return tree
+
+
+def _imports(tree: ast.AST, module: str, is_package: bool) -> list[str]:
+    """Dotted names a module imports (``from a import b`` gives a.b and a; relative imports resolved),
+    anywhere in the file — inside functions too."""
+    out: list[str] = []
+    package = module if is_package else module.rpartition(".")[0]
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - (node.level - 1)] if node.level > 1 else base
+                prefix = ".".join(base + ([node.module] if node.module else []))
+            else:
+                prefix = node.module or ""
+            out.append(prefix)
+            out += [f"{prefix}.{a.name}" for a in node.names if a.name != "*"]
+    return out
+
+
+def _normalised_digest(path: Path) -> str:
+    """sha256 of ``ast.unparse`` of the module without docstrings (comments and layout vanish too); the raw
+    bytes when the file does not parse."""
+    src = path.read_bytes()
+    try:
+        tree = ast.parse(src)
+    except (SyntaxError, ValueError):
+        return sha256_bytes(src)
+    return sha256_bytes(ast.unparse(_strip_docstrings(tree)).encode())
+
+
+def _module_file(dotted: str) -> tuple[Path, bool] | None:
+    """(file, is_package) of a module, or None when ``dotted`` is not a module (e.g. a class name)."""
+    try:
+        target = module_source(dotted)
+    except DeclarationError:
+        return None
+    return (target / "__init__.py", True) if target.is_dir() else (target, False)
+
+
+def code_closure(roots: tuple[str, ...], cache: DigestCache | None = None) -> dict[str, Path]:
+    """Module -> file for ``roots`` and every ``animallift.*`` module they import, transitively (parent
+    packages' ``__init__`` included: importing a submodule runs them). :data:`NOT_FOLLOWED` is left out."""
+    found: dict[str, Path] = {}
+    todo = list(roots)
+    while todo:
+        name = todo.pop()
+        if name in found or any(name == p or name.startswith(p + ".") for p in NOT_FOLLOWED):
+            continue
+        located = _module_file(name)
+        if located is None:
+            continue
+        path, is_pkg = located
+        found[name] = path
+        parts = name.split(".")
+        todo += [".".join(parts[:i]) for i in range(1, len(parts))]
+        imports = (cache or _NO_CACHE).get(path, f"imports-v1:{name}",
+                                           lambda p: _imports(ast.parse(p.read_bytes()), name, is_pkg))
+        todo += [m for m in imports if any(m == f or m.startswith(f + ".") for f in FOLLOW)]
+    return found
+
+
+def source_digest(path: Path, cache: DigestCache | None = None) -> str:
+    """Digest of a .py file's normalised source: comments, docstrings and layout do not count."""
+    return (cache or _NO_CACHE).get(path, "source-v1", _normalised_digest)
+
+
+def code_digest(modules: tuple[str, ...], roots: tuple[str, ...] = (),
+                cache: DigestCache | None = None) -> tuple[str, dict[str, str]]:
+    """(digest, {module or package/relative file: source digest}).
+
+    ``roots`` (a stage's own module) count with their transitive ``animallift.*`` imports
+    (:func:`code_closure`); each of ``modules`` (a declaration's ``code=`` extras) counts as named — a package
+    with every .py below it — plus its imports. The mapping goes in the manifest (``explain`` names the
+    changed files). Source is hashed without comments and docstrings (:func:`source_digest`).
     """
     files: dict[str, str] = {}
     for dotted in modules:
@@ -93,10 +251,12 @@ def code_digest(modules: tuple[str, ...]) -> tuple[str, dict[str, str]]:
         if target.is_dir():
             for f in sorted(target.rglob("*.py")):
                 if "__pycache__" not in f.parts:
-                    files[f"{dotted}/{f.relative_to(target).as_posix()}"] = file_digest(f)
+                    files[f"{dotted}/{f.relative_to(target).as_posix()}"] = source_digest(f, cache)
         else:
-            files[dotted] = file_digest(target)
-    return sha256_bytes(canonical_json(files).encode()), files
+            files[dotted] = source_digest(target, cache)
+    for name, path in code_closure(tuple(roots) + tuple(modules), cache).items():
+        files.setdefault(name, source_digest(path, cache))
+    return sha256_bytes(canonical_json(dict(sorted(files.items()))).encode()), dict(sorted(files.items()))
 
 
 def key_ingredients(*, stage: str, implementation: str, version: str, code: str, params: dict,

@@ -1,12 +1,14 @@
 """Typed stage parameters: a frozen dataclass per implementation, one docstring (``doc``) per field.
 
-YAML values and ``--set`` overrides are checked against the field types before anything runs; a wrong key or
-type is a :class:`SpecError` naming the YAML path. Supported field types: ``bool``, ``int``, ``float`` (ints are
+YAML values and ``--set`` overrides are checked against the field types and declared ranges before anything
+runs; a wrong key, type or value (NaN/inf included) is a :class:`SpecError` naming the YAML path and the fix.
+Supported field types: ``bool``, ``int``, ``float`` (ints are
 accepted and widened), ``str``, ``Literal[...]``, ``X | None`` and ``tuple[X, ...]`` / fixed ``tuple[X, Y]``.
 """
 from __future__ import annotations
 
 import dataclasses
+import math
 import types
 import typing
 from typing import Any
@@ -14,15 +16,54 @@ from typing import Any
 from animallift.engine.errors import DeclarationError, SpecError, did_you_mean
 
 
-def param(default: Any, doc: str, *, file: bool = False) -> Any:
+_BOUNDS = (("ge", ">=", lambda v, b: v >= b), ("gt", ">", lambda v, b: v > b),
+           ("le", "<=", lambda v, b: v <= b), ("lt", "<", lambda v, b: v < b))
+
+
+def param(default: Any, doc: str, *, file: bool = False, ge: float | None = None, gt: float | None = None,
+          le: float | None = None, lt: float | None = None, ignored_if_set: str | None = None) -> Any:
     """A params-dataclass field with its docstring.
 
     ``file=True`` marks a path to a file or directory (model weights, config) that enters the cache key by the
     digest of its bytes, not by its path string; an empty string means "no file".
+    ``ge``/``gt``/``le``/``lt``: the valid range of a number (each element of a tuple of numbers); values
+    outside it are a SpecError naming the YAML path, the range and the default. Floats must be finite
+    everywhere (NaN and ±inf are refused for every float param, ranged or not).
+    ``ignored_if_set="other"``: the stage does not read this param while param ``other`` is set (truthy), so it
+    enters the cache key as null then (see :func:`animallift.engine.plan.stage_keys`).
     """
     if isinstance(default, (list, dict, set)):
         raise DeclarationError(f"param default {default!r} is mutable; use a tuple")
-    return dataclasses.field(default=default, metadata={"doc": doc, "file": file})
+    bounds = {k: v for k, v in (("ge", ge), ("gt", gt), ("le", le), ("lt", lt)) if v is not None}
+    return dataclasses.field(default=default, metadata={"doc": doc, "file": file, "bounds": bounds,
+                                                        "ignored_if_set": ignored_if_set})
+
+
+def bounds_of(f: dataclasses.Field) -> dict[str, float]:
+    """The declared range of a field: {"ge"|"gt"|"le"|"lt": bound}."""
+    return dict(f.metadata.get("bounds") or {})
+
+
+def describe_bounds(bounds: dict[str, float]) -> str:
+    return " and ".join(f"{op} {bounds[k]}" for k, op, _ in _BOUNDS if k in bounds)
+
+
+def _check_bounds(value: Any, f: dataclasses.Field, path: str) -> None:
+    bounds = bounds_of(f)
+    if not bounds or value is None:
+        return
+    for i, v in enumerate(value if isinstance(value, tuple) else (value,)):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            continue
+        if not all(ok(v, bounds[k]) for k, _, ok in _BOUNDS if k in bounds):
+            where = f"{path}[{i}]" if isinstance(value, tuple) else path
+            rng = describe_bounds(bounds)
+            raise SpecError(f"{where}: must be {rng}, got {v!r}; set a value {rng} (default {f.default!r})")
+
+
+def ignored_fields(cls: type) -> dict[str, str]:
+    """Field -> the field whose being set makes it unused (``param(..., ignored_if_set=...)``)."""
+    return {f.name: f.metadata["ignored_if_set"] for f in dataclasses.fields(cls) if f.metadata.get("ignored_if_set")}
 
 
 def check_params_class(cls: type) -> None:
@@ -37,7 +78,14 @@ def check_params_class(cls: type) -> None:
             raise DeclarationError(f"{cls.__name__}.{f.name} has no doc; declare it with param(default, doc)")
         if f.default is dataclasses.MISSING:
             raise DeclarationError(f"{cls.__name__}.{f.name} needs a default")
-        _coerce(f.default, hints[f.name], f"{cls.__name__}.{f.name}")  # the default must fit its own type
+        try:  # the default must fit its own type and range
+            _check_bounds(_coerce(f.default, hints[f.name], f"{cls.__name__}.{f.name}"), f,
+                          f"{cls.__name__}.{f.name}")
+        except SpecError as exc:
+            raise DeclarationError(f"default does not validate: {exc}") from None
+        other = f.metadata.get("ignored_if_set")
+        if other and other not in {g.name for g in dataclasses.fields(cls)}:
+            raise DeclarationError(f"{cls.__name__}.{f.name}: ignored_if_set names no field {other!r}")
 
 
 def file_fields(cls: type) -> list[str]:
@@ -57,13 +105,15 @@ def build_params(cls: type, raw: Any, path: str) -> Any:
     if not isinstance(raw, dict):
         raise SpecError(f"{path}: expected a mapping of params, got {type(raw).__name__}")
     hints = typing.get_type_hints(cls)
-    names = [f.name for f in dataclasses.fields(cls)]
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    names = list(fields)
     values = {}
     for k, v in raw.items():
         if k not in names:
             known = ", ".join(names) or "none"
             raise SpecError(f"{path}.{k}: unknown param{did_you_mean(k, names)}; known params: {known}")
         values[k] = _coerce(v, hints[k], f"{path}.{k}")
+        _check_bounds(values[k], fields[k], f"{path}.{k}")
     try:
         return cls(**values)
     except (ValueError, TypeError) as exc:  # __post_init__ range checks
@@ -107,6 +157,9 @@ def _coerce(value: Any, tp: Any, path: str) -> Any:
                 return _coerce(value, a, path)
             except SpecError as exc:
                 errors.append(exc)
+        finite = [e for e in errors if "finite number" in str(e)]  # the right type, a NaN/inf inside: say so
+        if finite:
+            raise finite[0]
         raise SpecError(f"{path}: expected {' or '.join(_type_name(a) for a in args)}, got {_describe(value)}")
     if origin is typing.Literal:
         if value in args and type(value) in {type(a) for a in args}:
@@ -129,6 +182,8 @@ def _coerce(value: Any, tp: Any, path: str) -> Any:
             return value
     elif tp is float:
         if isinstance(value, (int, float)) and not isinstance(value, bool):
+            if not math.isfinite(value):
+                raise SpecError(f"{path}: must be a finite number, got {value}; give a finite value")
             return float(value)
     elif tp is str:
         if isinstance(value, str):

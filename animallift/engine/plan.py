@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from animallift.engine.errors import PipelineError, SpecError
-from animallift.engine.keys import code_digest, file_digest, key_ingredients, key_of, tree_digest
-from animallift.engine.params import file_fields, params_to_data
+from animallift.engine.keys import DigestCache, code_digest, file_digest, key_ingredients, key_of, tree_digest
+from animallift.engine.params import file_fields, ignored_fields, params_to_data
 from animallift.engine.spec import PipelineSpec
 from animallift.engine.stage import IMAGE, ImageInput
 from animallift.engine.store import Store
@@ -71,26 +71,48 @@ class Selection:
         return chosen
 
 
-def image_input(path: str | Path) -> ImageInput:
+def image_input(path: str | Path, digests: DigestCache | None = None) -> ImageInput:
     p = Path(path)
     if not p.is_file():
-        raise PipelineError(f"{p}: no such image file")
-    return ImageInput(str(p.absolute()), file_digest(p))
+        raise PipelineError(f"image '{p}' does not exist or is not a file; check the path")
+    try:
+        return ImageInput(str(p.absolute()), file_digest(p, digests))
+    except OSError as exc:
+        raise PipelineError(f"image '{p}' cannot be read ({exc.strerror}); check its permissions") from None
 
 
-def stage_keys(spec: PipelineSpec, image: ImageInput) -> dict[str, tuple[str, dict, dict]]:
-    """Stage -> (key, ingredients, code files): the Merkle chain for one input image."""
+def stage_keys(spec: PipelineSpec, image: ImageInput,
+               digests: DigestCache | None = None) -> dict[str, tuple[str, dict, dict]]:
+    """Stage -> (key, ingredients, code files): the Merkle chain for one input image.
+
+    A param declared ``param(..., ignored_if_set=OTHER)`` enters as null (a file param: as "") while the param
+    OTHER is set: e.g. the model ``config`` is not read when a ``checkpoint`` is given, so editing it must not
+    invalidate anything.
+    """
     out: dict[str, tuple[str, dict, dict]] = {}
     for name, st in spec.stages.items():
         decl = st.decl
-        code, code_files = code_digest(decl.code)
+        code, code_files = code_digest(decl.code, roots=(decl.fn.__module__,), cache=digests)
         params = params_to_data(st.params)
+        ignored = {f: other for f, other in ignored_fields(decl.params).items() if getattr(st.params, other)}
         files = {}
         for fname in file_fields(decl.params):
             value = params.pop(fname)
-            files[fname] = tree_digest(value) if value else ""
+            if fname in ignored or not value:
+                files[fname] = ""
+                continue
+            try:
+                files[fname] = tree_digest(value, digests)
+            except SpecError:
+                raise SpecError(f"stages.{name}.params.{fname}: {value} does not exist; give an existing "
+                                f"path (or \"\" for none)") from None
+            except OSError as exc:
+                raise SpecError(f"stages.{name}.params.{fname}: cannot read {value} ({exc.strerror})") from None
+        for fname in ignored:
+            if fname in params:
+                params[fname] = None
         for label, path in (decl.files(st.params) if decl.files else {}).items():
-            files[label] = tree_digest(path)
+            files[label] = tree_digest(path, digests)
         upstream = {inp: (f"image:{image.digest}" if src == IMAGE else out[src][0])
                     for inp, src in st.inputs.items()}
         ing = key_ingredients(stage=name, implementation=decl.implementation, version=decl.version, code=code,
@@ -104,7 +126,7 @@ def plan_image(spec: PipelineSpec, image: ImageInput, store: Store, selection: S
     and has no cache entry."""
     chosen = selection.resolve(spec)
     plan = ImagePlan(image)
-    for name, (key, ing, code_files) in stage_keys(spec, image).items():
+    for name, (key, ing, code_files) in stage_keys(spec, image, store.digests).items():
         sp = StagePlan(name, key, ing, code_files)
         entry, reason = store.check(name, key)
         if name in chosen:

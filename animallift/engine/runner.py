@@ -1,24 +1,42 @@
 """The library entry point behind ``pipeline run``: plan, execute (retrying entries found corrupt while
-loading), record the run in the store's run index, and publish outputs to OUT atomically."""
+loading), record the run in the store's run index, and publish outputs to OUT atomically.
+
+Publishing never loses a user's file: ``OUT/<stem>`` is replaced only when a previous run wrote it — it holds
+our marker ``.animallift-output`` listing the files that run wrote (or, from before the marker, our
+report.json naming them) and nothing else. Anything else at that path is an :class:`OutputError` for that
+image (one line, nothing written). The new copy is built in a hidden ``.<stem>.al-partial-<owner>`` folder
+and renamed into place; a killed run's hidden folders are removed by the next publish into OUT (or
+``pipeline doctor --repair``) once their owner process is gone.
+"""
 from __future__ import annotations
 
 import datetime as _dt
+import errno
 import json
 import os
+import re
 import shutil
-import tempfile
-import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
+from animallift.engine import owner
+from animallift.engine.errors import PipelineError
 from animallift.engine.graph import StageRecord, execute
 from animallift.engine.params import params_to_data
 from animallift.engine.plan import ImagePlan, Selection, image_input, plan_image
 from animallift.engine.spec import PipelineSpec
-from animallift.engine.store import Store
+from animallift.engine.store import Store, StoreError, io_problem
+from animallift.errors import AnimalLiftError
 
 _MAX_ATTEMPTS = 3
+OUTPUT_MARKER = ".animallift-output"
+OUTPUT_FORMAT = "animallift-output"
+_HIDDEN = re.compile(r"^\.(?P<stem>.+)\.al-(?P<kind>partial|old)-")
+
+
+class OutputError(PipelineError):
+    """OUT/<stem> cannot be written without touching files a run did not write, or OUT is unusable."""
 
 
 @dataclass
@@ -29,10 +47,18 @@ class ImageResult:
     digest: str
     records: dict[str, StageRecord]
     outputs: dict[str, str] = field(default_factory=dict)
+    error: str = ""
+    """A one-line user error that stopped this image outside any stage (unreadable file, OUT conflict)."""
+    notes: list[str] = field(default_factory=list)
+    """Harmless things worth a line (the run index could not be written on a read-only store)."""
 
     @property
     def failed(self) -> list[StageRecord]:
         return [r for r in self.records.values() if r.status in ("failed", "corrupt")]
+
+    @property
+    def ok(self) -> bool:
+        return not self.error and not self.failed
 
     def to_json(self) -> dict:
         return {"stages": [r.public() for r in self.records.values()], "outputs": dict(self.outputs)}
@@ -40,12 +66,76 @@ class ImageResult:
 
 def run(spec: PipelineSpec, images: list[str], store: Store, *, selection: Selection = Selection(),
         scheduler: str = "sync", out_dir: str | os.PathLike | None = None,
-        on_record: Callable[[StageRecord], None] | None = None, progress: bool = False) -> list[ImageResult]:
-    """Run ``spec`` on every image (paths); failures are in the results, never raised per image."""
-    inputs = [image_input(p) for p in images]
-    plans = [plan_image(spec, img, store, selection) for img in inputs]
-    merged: list[dict[str, StageRecord]] = [{} for _ in plans]
-    todo = list(range(len(plans)))
+        on_record: Callable[[StageRecord], None] | None = None, progress: bool = False,
+        sequential: bool = False, on_image: Callable[[int, ImageResult], None] | None = None,
+        before_image: Callable[[int], None] | None = None) -> list[ImageResult]:
+    """Run ``spec`` on every image (paths); per-image problems are in the results (``error`` / failed
+    records), never raised. Raises only for problems of the whole run (OUT unusable, store not ours).
+
+    ``sequential``: one image after the other in this process (each published as soon as it is done; with
+    ``scheduler="sync"`` the model loads once per process for all of them), else one dask graph for all.
+    ``on_image(index, result)`` is called as each image finishes (index into ``images``), ``before_image(index)``
+    as a sequential run starts one.
+    """
+    results: list[ImageResult | None] = [None] * len(images)
+
+    def finish(i: int, res: ImageResult) -> None:
+        results[i] = res
+        if on_image is not None:
+            on_image(i, res)
+
+    inputs, where = [], []
+    for i, path in enumerate(images):
+        try:
+            inputs.append(image_input(path, store.digests))
+            where.append(i)
+        except AnimalLiftError as exc:
+            finish(i, ImageResult(str(path), "", {}, error=str(exc)))
+    all_plans = {i: plan_image(spec, img, store, selection) for img, i in zip(inputs, where)}  # spec errors first
+    if any(sp.status == "compute" for plan in all_plans.values() for sp in plan.stages.values()):
+        store.prepare_write()  # one line now (not writable, not ours) rather than a failure per stage
+    if out_dir is not None:
+        check_out_dir(Path(out_dir))
+    store.reap()
+    named = list(inputs)  # OUT names disambiguate same-stem images among all readable inputs
+    dests = {i: Path(out_dir) / _out_name(img, named) if out_dir is not None else None
+             for img, i in zip(inputs, where)}
+    todo = []
+    for img, i in zip(inputs, where):
+        try:
+            if dests[i] is not None:
+                check_destination(dests[i])
+            todo.append((img, i))
+        except OutputError as exc:
+            finish(i, ImageResult(img.path, img.digest, {}, error=str(exc)))
+    plans = {i: all_plans[i] for _, i in todo}
+    groups = [[t] for t in todo] if sequential else ([todo] if todo else [])
+    for group in groups:
+        if sequential and before_image is not None:
+            before_image(group[0][1])
+        merged = _execute(spec, store, {i: plans[i] for _, i in group},
+                          {i: img for img, i in group}, selection, scheduler, on_record, progress)
+        for img, i in group:
+            res = ImageResult(img.path, img.digest, merged[i])
+            try:
+                _record_run(store, spec, plans[i], res)
+            except (StoreError, OSError):
+                res.notes.append(f"cache {store.root} is not writable: this run is not in its run index "
+                                 f"(`pipeline explain` compares with the last recorded run)")
+            if dests[i] is not None and not res.failed:
+                try:
+                    res.outputs = publish(res, spec, dests[i])
+                except OutputError as exc:
+                    res.error = str(exc)
+            finish(i, res)
+    return [r for r in results if r is not None]
+
+
+def _execute(spec, store, plans: dict[int, ImagePlan], inputs: dict, selection, scheduler, on_record,
+             progress) -> dict[int, dict[str, StageRecord]]:
+    """Execute ``plans`` (mutated: replanned on retry), retrying entries found corrupt while loading."""
+    merged: dict[int, dict[str, StageRecord]] = {i: {} for i in plans}
+    todo = list(plans)
     for attempt in range(_MAX_ATTEMPTS):
         recs = execute(spec, [plans[i] for i in todo], store, scheduler=scheduler, on_record=on_record,
                        progress=progress)
@@ -60,17 +150,84 @@ def run(spec: PipelineSpec, images: list[str], store: Store, *, selection: Selec
         if not retry:
             break
         todo = retry
-        plans_retry = {i: plan_image(spec, inputs[i], store, _without_force(selection, merged[i])) for i in retry}
         for i in retry:
-            plans[i] = plans_retry[i]
-    results = []
-    for img, plan, recs in zip(inputs, plans, merged):
-        res = ImageResult(img.path, img.digest, recs)
-        _record_run(store, spec, plan, res)
-        if out_dir is not None and not res.failed:
-            res.outputs = publish(res, spec, Path(out_dir) / _out_name(img, inputs))
-        results.append(res)
-    return results
+            plans[i] = plan_image(spec, inputs[i], store, _without_force(selection, merged[i]))
+    return merged
+
+
+def check_out_dir(out: Path) -> None:
+    """OUT must be a folder (created if missing) that this process can write; OutputError otherwise."""
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"-o {out} is an existing file, not a folder; pass a folder for the outputs")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        if not os.access(out, os.W_OK | os.X_OK):  # read-only mount or permissions; leaves nothing behind
+            ro = bool(os.statvfs(out).f_flag & os.ST_RDONLY)
+            raise PermissionError(errno.EROFS if ro else errno.EACCES, "read-only" if ro else "permission denied")
+    except OSError as exc:
+        raise OutputError(io_problem(exc, f"output folder {out}", "pass -o with a writable folder")) from None
+
+
+def _files(d: Path) -> list[str]:
+    return sorted(f.relative_to(d).as_posix() for f in d.rglob("*") if not f.is_dir())
+
+
+def owned_files(dest: Path) -> set[str] | None:
+    """The files of ``dest`` a previous run wrote (its marker's list, or from before the marker: our
+    report.json and the outputs it names), or None when ``dest`` is not a run's output folder."""
+    try:
+        data = json.loads((dest / OUTPUT_MARKER).read_text())
+        if isinstance(data, dict) and data.get("format") == OUTPUT_FORMAT and isinstance(data.get("files"), list):
+            return {str(f) for f in data["files"]} | {OUTPUT_MARKER}
+        return None
+    except FileNotFoundError:
+        pass
+    except (OSError, ValueError):
+        return None
+    try:
+        report = json.loads((dest / "report.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if not (isinstance(report, dict) and {"image_sha256", "implementations", "outputs"} <= set(report)
+            and isinstance(report["outputs"], dict)):
+        return None
+    named = [str(v) for v in report["outputs"].values()]
+    return {f for f in _files(dest) if f == "report.json" or any(v.endswith("/" + f) or v == f for v in named)}
+
+
+def check_destination(dest: Path) -> None:
+    """OutputError unless ``dest`` is free or holds exactly what a previous run wrote (it will be replaced)."""
+    if dest.is_symlink() or (dest.exists() and not dest.is_dir()):
+        raise OutputError(f"{dest} exists and is not an output folder of pipeline run; move it away or pass "
+                          f"another -o")
+    if not dest.exists():
+        return
+    owned = owned_files(dest)
+    if owned is None:
+        raise OutputError(f"{dest} exists and was not written by pipeline run (no {OUTPUT_MARKER}, no report.json "
+                          f"of ours); move it away or pass another -o")
+    extra = [f for f in _files(dest) if f not in owned]
+    if extra:
+        more = f" and {len(extra) - 1} more" if len(extra) > 1 else ""
+        raise OutputError(f"{dest} holds files a run did not write ({extra[0]}{more}); move them out or pass "
+                          f"another -o")
+
+
+def hidden_leftovers(out: Path) -> list[Path]:
+    """Hidden ``.<stem>.al-partial-*`` / ``.al-old-*`` folders of runs in ``out`` (live or dead)."""
+    if not out.is_dir():
+        return []
+    return sorted(p for p in out.iterdir() if _HIDDEN.match(p.name) and p.is_dir() and not p.is_symlink())
+
+
+def reap_out(out: Path) -> list[Path]:
+    """Remove the hidden folders in ``out`` whose owner process is gone; returns what went."""
+    gone = []
+    for p in hidden_leftovers(out):
+        if owner.is_dead_leftover(p):
+            shutil.rmtree(p, ignore_errors=True)
+            gone.append(p)
+    return gone
 
 
 def _without_force(sel: Selection, done: dict[str, StageRecord]) -> Selection:
@@ -111,10 +268,13 @@ def _record_run(store: Store, spec: PipelineSpec, plan: ImagePlan, res: ImageRes
 
 
 def publish(res: ImageResult, spec: PipelineSpec, dest: Path) -> dict[str, str]:
-    """Copy published directory artifacts + report.json into ``dest`` atomically (temp dir, then rename)."""
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=dest.parent))
+    """Copy published directory artifacts + report.json into ``dest`` atomically (hidden folder, then rename),
+    replacing only a previous run's output (:func:`check_destination`); OutputError otherwise."""
+    reap_out(dest.parent)
+    check_destination(dest)
+    tmp, old = None, None
     try:
+        tmp = owner.make_dir(dest.parent, f".{dest.name}.al-partial-")
         outputs: dict[str, str] = {}
         for rec in res.records.values():
             if not rec.asset_dir:
@@ -128,14 +288,21 @@ def publish(res: ImageResult, spec: PipelineSpec, dest: Path) -> dict[str, str]:
                   "implementations": {n: st.implementation for n, st in spec.stages.items()},
                   **res.to_json(), "outputs": outputs}
         (tmp / "report.json").write_text(json.dumps(report, indent=1, sort_keys=True) + "\n")
-        old = None
+        marker = {"format": OUTPUT_FORMAT, "version": 1, "files": _files(tmp)}
+        (tmp / OUTPUT_MARKER).write_text(json.dumps(marker, indent=1, sort_keys=True) + "\n")
         if dest.exists():
-            old = dest.parent / f".{dest.name}.old-{uuid.uuid4().hex[:8]}"
+            old = dest.parent / f".{dest.name}.al-old-{owner.token()}"
             os.rename(dest, old)
         os.rename(tmp, dest)
+        tmp = None
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
         return outputs
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    except OSError as exc:
+        if old is not None and not dest.exists():
+            os.rename(old, dest)  # put the previous output back
+        raise OutputError(io_problem(exc, f"output folder {dest.parent}", "free space, or pass -o with a "
+                                     "writable folder")) from None
+    finally:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)

@@ -10,12 +10,13 @@ A stage implementation is declared once, next to its thin function::
     def sample(p: FlowParams, *, encode): ...
 
     DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="1",
-                          inputs=("encode",), params=FlowParams, codec="safetensors",
-                          code=("animallift.stages.texture_flow", "animallift.model"), fn=sample)
+                          inputs=("encode",), params=FlowParams, codec="safetensors", fn=sample)
 
 The function receives its params instance and its inputs as keyword arguments (loaded, typed values: never
 paths), plus ``ctx`` (a :class:`StageContext`) when it takes a parameter of that name; it returns the value
-that the declared codec stores. The registry loads stage modules lazily from their dotted path, so the engine
+that the declared codec stores. The code digest covers the module of ``fn`` and everything it imports from
+``animallift.*``, transitively (:func:`animallift.engine.keys.code_digest`); ``code=`` adds modules the
+imports do not show. The registry loads stage modules lazily from their dotted path, so the engine
 itself never imports torch or domain code.
 """
 from __future__ import annotations
@@ -62,7 +63,8 @@ class StageDecl:
     stage: DAG node name it implements (``texture_flow``); implementation: registry name; version: bumped by
     hand when behaviour changes in a way the code digest cannot see; inputs: input names, passed to ``fn`` as
     keyword arguments; params: frozen params dataclass; codec: name in :mod:`animallift.engine.codecs`;
-    code: dotted modules/packages whose source files form the code digest; deterministic: same key -> same
+    code: extra dotted modules/packages for the code digest (the module of ``fn`` and its transitive
+    ``animallift.*`` imports always count); deterministic: same key -> same
     bytes (recorded in the manifest); files: extra key files, see :func:`declare`.
     """
 
@@ -86,7 +88,7 @@ class StageDecl:
 
 
 def declare(*, stage: str, implementation: str, version: str, inputs: tuple[str, ...], params: type,
-            codec: str, code: tuple[str, ...], fn: Callable[..., Any], deterministic: bool = True,
+            codec: str, fn: Callable[..., Any], code: tuple[str, ...] = (), deterministic: bool = True,
             files: Callable[[Any], dict[str, str]] | None = None) -> StageDecl:
     """Check and build a :class:`StageDecl` (raises DeclarationError on any inconsistency).
 
@@ -100,8 +102,6 @@ def declare(*, stage: str, implementation: str, version: str, inputs: tuple[str,
             raise DeclarationError(f"{label} name {name!r} must match [a-z][a-z0-9_]*")
     if codec not in CODECS:
         raise DeclarationError(f"{implementation}: unknown codec {codec!r}{did_you_mean(codec, CODECS)}")
-    if not code:
-        raise DeclarationError(f"{implementation}: declare at least one module in code=")
     check_params_class(params)
     sig = inspect.signature(fn)
     names = list(sig.parameters)

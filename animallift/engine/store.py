@@ -5,29 +5,60 @@ sha256 and size of every payload file) is written last, and one ``rename`` publi
 runs on one cache are safe: the first rename wins, a loser discards its copy and uses the winner's entry.
 An entry without a readable manifest, or whose payload is missing, has the wrong size (checked on every
 lookup) or the wrong digest (checked whenever the payload is loaded) is corrupt and gets recomputed.
+
+Ownership: a store carries the marker file ``<root>/.animallift-store`` (written when the store is created);
+nothing ever deletes in, or writes into, a folder that has neither the marker nor the strict layout of a store
+made before the marker existed (:meth:`Store.kind`; such a store is adopted — the marker written — on its next
+write). Reading needs no write access: a fully cached store on a read-only mount serves a run.
+Temporary directories carry an owner token (:mod:`.owner`); :meth:`Store.reap` removes those of dead runs.
 """
 from __future__ import annotations
 
 import datetime as _dt
+import errno
 import json
 import os
 import platform
+import re
 import shutil
 import sys
-import tempfile
-import uuid
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
+from animallift.engine import owner
 from animallift.engine.codecs import CODECS
-from animallift.engine.errors import CorruptEntryError
-from animallift.engine.keys import file_digest
+from animallift.engine.errors import CorruptEntryError, PipelineError
+from animallift.engine.keys import DigestCache, raw_file_digest
 
 MANIFEST_SCHEMA = 1
 ENV_VAR = "PIPELINE_ARTIFACTS"
 RUNS_DIR = "_runs"
+DIGESTS_DIR = "_digests"
+MARKER = ".animallift-store"
+MARKER_FORMAT = "animallift-artifacts"
+MARKER_VERSION = 1
+LEFTOVER_PREFIXES = (".tmp-", ".scratch-", ".trash-")
 _LIBS = ("numpy", "dask", "distributed", "torch", "safetensors", "OpenImageIO", "pxr")
+_KEY = re.compile(r"^[0-9a-f]{64}$")
+_STAGE = re.compile(r"^[a-z][a-z0-9_]*$")
+_FULL = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG}
+_DENIED = {errno.EACCES, errno.EPERM, errno.EROFS}
+
+
+class StoreError(PipelineError):
+    """The artifacts folder cannot be used: not a store, not writable, full."""
+
+
+def io_problem(exc: OSError, what: str, fix: str) -> str:
+    """One line for an OSError while writing ``what``: full / read-only / other, and the fix."""
+    if exc.errno in _FULL:
+        why = f"is full ({os.strerror(exc.errno)})"
+    elif exc.errno in _DENIED:
+        why = f"is not writable ({os.strerror(exc.errno)})"
+    else:
+        why = f"cannot be written ({exc.strerror or type(exc).__name__})"
+    return f"{what} {why}; {fix}"
 
 
 @dataclass(frozen=True)
@@ -56,26 +87,135 @@ def library_versions() -> dict[str, str]:
 
 
 def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same directory and ``os.replace``."""
+    """Write ``text`` to ``path`` through a temporary file in the same directory and ``os.replace``; the file
+    gets normal permissions (0666 & ~umask; mkstemp would leave 0600)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    tmp = path.parent / f".{path.name}.{owner.token()}.tmp"
     try:
-        with os.fdopen(fd, "w") as fh:
+        with open(tmp, "x") as fh:
             fh.write(text)
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
 
 
+def _read_only(path: Path) -> bool:
+    try:
+        return bool(os.statvfs(path).f_flag & os.ST_RDONLY)
+    except OSError:
+        return False
+
+
+def _normal_modes(root: Path) -> None:
+    """Give every file and folder below ``root`` the process's normal mode (0666/0777 & ~umask), so a cache
+    shared by a team is readable by it."""
+    fmode, dmode = owner.normal_file_mode(), 0o777 & ~owner.umask()
+    for p in root.rglob("*"):
+        if not p.is_symlink():
+            os.chmod(p, dmode if p.is_dir() else fmode)
+
+
+def _valid_manifest(entry: Path, stage: str) -> bool:
+    try:
+        m = json.loads((entry / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return isinstance(m, dict) and m.get("stage") == stage and m.get("key") == entry.name
+
+
 class Store:
-    """Artifact store rooted at ``root`` (created on first write)."""
+    """Artifact store rooted at ``root`` (created, with its marker, on first write)."""
 
     def __init__(self, root: str | os.PathLike):
         self.root = Path(root).absolute()
+        self._writable = False
+        self._offender: Path | None = None
 
     def entry_dir(self, stage: str, key: str) -> Path:
         return self.root / stage / key
+
+    # -- ownership ----------------------------------------------------------------------------------------
+    def kind(self) -> str:
+        """``store`` (marker present), ``legacy`` (no marker, but the strict layout of an older store: every
+        top-level folder a stage of valid entries, or ``_runs``), ``empty`` (missing or empty folder) or
+        ``foreign`` (anything else: never written into, never deleted from)."""
+        kind, self._offender = self._kind()
+        return kind
+
+    def _kind(self) -> tuple[str, Path | None]:
+        marker = self.root / MARKER
+        if marker.is_file():
+            try:
+                data = json.loads(marker.read_text())
+                ok = isinstance(data, dict) and data.get("format") == MARKER_FORMAT
+                return ("store", None) if ok else ("foreign", marker)
+            except (OSError, ValueError):
+                return "foreign", marker
+        if not self.root.exists():
+            return "empty", None
+        if not self.root.is_dir():
+            return "foreign", self.root
+        children = sorted(self.root.iterdir())
+        if not children:
+            return "empty", None
+        entries = 0
+        for top in children:
+            if top.name in (RUNS_DIR, DIGESTS_DIR) and top.is_dir() and not top.is_symlink():
+                odd = [f for f in top.iterdir() if not f.is_file()]
+                if odd:
+                    return "foreign", odd[0]
+                continue
+            if not (_STAGE.match(top.name) and top.is_dir() and not top.is_symlink()):
+                return "foreign", top
+            for e in top.iterdir():
+                if e.name.startswith(LEFTOVER_PREFIXES) and e.is_dir():
+                    continue
+                if not (_KEY.match(e.name) and e.is_dir() and _valid_manifest(e, top.name)):
+                    return "foreign", e
+                entries += 1
+        return ("legacy", None) if entries else ("foreign", children[0])
+
+    def not_ours(self) -> str:
+        offender = getattr(self, "_offender", None) or self.root
+        what = "it is a file" if offender == self.root else f"{offender} is not part of a store's layout"
+        return (f"{self.root} is not an AnimalLift artifacts store (no {MARKER} marker, and {what}); pass "
+                f"--artifacts with an empty or new folder (a store from an older AnimalLift is recognised "
+                f"once everything in it is a valid entry)")
+
+    def require_ours(self) -> str:
+        """The :meth:`kind` when the store may be cleaned (store, legacy, empty); StoreError otherwise."""
+        kind = self.kind()
+        if kind == "foreign":
+            raise StoreError(self.not_ours())
+        return kind
+
+    def prepare_write(self) -> None:
+        """Make sure writes may go here: create the root and its marker, adopt a legacy store; StoreError if
+        the folder is not ours or not writable. Cheap after the first call."""
+        if self._writable:
+            return
+        kind = self.kind()
+        if kind == "foreign":
+            raise StoreError(self.not_ours())
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+            if kind != "store":
+                atomic_write_text(self.root / MARKER, json.dumps(
+                    {"format": MARKER_FORMAT, "version": MARKER_VERSION, "manifest_schema": MANIFEST_SCHEMA},
+                    sort_keys=True) + "\n")
+            if not os.access(self.root, os.W_OK | os.X_OK):  # EROFS / EACCES, leaving nothing behind
+                raise PermissionError(errno.EROFS if _read_only(self.root) else errno.EACCES,
+                                      "read-only" if _read_only(self.root) else "permission denied")
+        except OSError as exc:
+            raise StoreError(io_problem(exc, f"cache {self.root}", "pass --artifacts with a writable folder "
+                                        "(a fully cached store can be read-only)")) from None
+        self._writable = True
+
+    @property
+    def digests(self) -> DigestCache:
+        """The persistent file-digest cache of this store (reads always; writes only into a store of ours)."""
+        return DigestCache(self.root / DIGESTS_DIR, writable=lambda: self.kind() == "store")
 
     # -- lookup -------------------------------------------------------------------------------------------
     def check(self, stage: str, key: str, *, full: bool = False) -> tuple[Entry | None, str]:
@@ -89,8 +229,9 @@ class Store:
             return None, "corrupt entry: manifest.json missing"
         except (OSError, ValueError) as exc:
             return None, f"corrupt entry: manifest.json unreadable ({type(exc).__name__})"
-        if manifest.get("manifest_schema") != MANIFEST_SCHEMA:
-            return None, f"stale entry: manifest schema {manifest.get('manifest_schema')} != {MANIFEST_SCHEMA}"
+        if not isinstance(manifest, dict) or manifest.get("manifest_schema") != MANIFEST_SCHEMA:
+            schema = manifest.get("manifest_schema") if isinstance(manifest, dict) else None
+            return None, f"stale entry: manifest schema {schema} != {MANIFEST_SCHEMA}"
         if manifest.get("key") != key or manifest.get("stage") != stage:
             return None, "corrupt entry: manifest names another key"
         for rel, info in manifest.get("payload", {}).items():
@@ -101,7 +242,7 @@ class Store:
                 return None, f"corrupt entry: payload {rel} missing"
             if size != info["size"]:
                 return None, f"corrupt entry: payload {rel} has {size} bytes, manifest says {info['size']}"
-            if full and file_digest(f) != info["sha256"]:
+            if full and raw_file_digest(f) != info["sha256"]:  # never the digest cache: this is verification
                 return None, f"corrupt entry: payload {rel} digest mismatch"
         return Entry(stage, key, path, manifest), ""
 
@@ -115,9 +256,8 @@ class Store:
     # -- write --------------------------------------------------------------------------------------------
     def scratch_dir(self, stage: str) -> Path:
         """A fresh empty directory on the cache's filesystem (so a directory artifact moves in by rename)."""
-        parent = self.root / stage
-        parent.mkdir(parents=True, exist_ok=True)
-        return Path(tempfile.mkdtemp(prefix=".scratch-", dir=parent))
+        self.prepare_write()
+        return owner.make_dir(self.root / stage, ".scratch-")
 
     def put(self, stage: str, key: str, value: Any, manifest: dict) -> tuple[Entry, bool]:
         """Store ``value`` with the codec named in ``manifest["codec"]``; returns (entry, this call won).
@@ -126,13 +266,13 @@ class Store:
         """
         import time
 
-        parent = self.root / stage
-        parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{key[:16]}-", dir=parent))
+        self.prepare_write()
+        tmp = owner.make_dir(self.root / stage, f".tmp-{key[:16]}-")
         try:
             t0 = time.perf_counter()
             codec_meta = CODECS[manifest["codec"]].save(value, tmp)
-            payload = {f.relative_to(tmp).as_posix(): {"sha256": file_digest(f), "size": f.stat().st_size}
+            _normal_modes(tmp)  # some writers (safetensors, mkdtemp inside stages) leave 0600/0700
+            payload = {f.relative_to(tmp).as_posix(): {"sha256": raw_file_digest(f), "size": f.stat().st_size}
                        for f in sorted(tmp.rglob("*")) if f.is_file()}
             full = dict(manifest, manifest_schema=MANIFEST_SCHEMA, stage=stage, key=key, codec_meta=codec_meta,
                         payload=payload, created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
@@ -159,33 +299,85 @@ class Store:
 
     def discard(self, stage: str, key: str) -> None:
         """Remove an entry (renamed aside first, so readers never see a half-deleted entry)."""
-        final = self.entry_dir(stage, key)
-        trash = final.parent / f".trash-{uuid.uuid4().hex}"
+        self.remove(self.entry_dir(stage, key))
+
+    def remove(self, path: Path) -> None:
+        """Rename ``path`` (inside this store) aside to a ``.trash-`` name, then delete it; StoreError when the
+        store is not ours. A killed deletion leaves a ``.trash-`` leftover that :meth:`reap` finishes."""
+        if self.kind() == "foreign":
+            raise StoreError(self.not_ours())
+        if self.root not in path.absolute().parents:
+            raise StoreError(f"refusing to delete {path}: it is outside the store {self.root}")
+        if not path.is_dir() or path.is_symlink():
+            path.unlink(missing_ok=True)
+            return
+        trash = path.parent / f".trash-{owner.token()}"
         try:
-            os.rename(final, trash)
+            os.rename(path, trash)
         except FileNotFoundError:
             return
+        except OSError:
+            trash = path
         shutil.rmtree(trash, ignore_errors=True)
 
     # -- listing & run index ------------------------------------------------------------------------------
     def stages(self) -> list[str]:
         if not self.root.is_dir():
             return []
-        return sorted(p.name for p in self.root.iterdir() if p.is_dir() and not p.name.startswith(("_", ".")))
+        return sorted(p.name for p in self.root.iterdir() if p.is_dir() and _STAGE.match(p.name))
 
     def keys(self, stage: str) -> Iterator[str]:
         d = self.root / stage
         if d.is_dir():
-            yield from sorted(p.name for p in d.iterdir() if p.is_dir() and not p.name.startswith("."))
+            yield from sorted(p.name for p in d.iterdir() if p.is_dir() and _KEY.match(p.name))
+
+    def unknown(self) -> Iterator[Path]:
+        """Paths in the store that are not ours by name (never deleted; reported by status/doctor/clean)."""
+        if not self.root.is_dir():
+            return
+        for top in sorted(self.root.iterdir()):
+            if top.name == MARKER or (top.name.startswith(".") and top.name.endswith(".tmp")) \
+                    or top.name.startswith(".probe-"):
+                continue
+            if top.name in (RUNS_DIR, DIGESTS_DIR) and top.is_dir():
+                continue
+            if top.is_dir() and not top.is_symlink() and _STAGE.match(top.name):
+                for e in sorted(top.iterdir()):
+                    if not ((_KEY.match(e.name) or e.name.startswith(LEFTOVER_PREFIXES)) and e.is_dir()):
+                        yield e
+                continue
+            yield top
 
     def leftovers(self) -> Iterator[Path]:
-        """Temporary, scratch and trash directories left by interrupted runs."""
+        """Temporary, scratch and trash directories left by interrupted (or still running) runs."""
         for stage in self.stages():
             for p in (self.root / stage).iterdir():
-                if p.name.startswith((".tmp-", ".scratch-", ".trash-")):
+                if p.name.startswith(LEFTOVER_PREFIXES):
                     yield p
+        for d in (self.root, self.root / RUNS_DIR, self.root / DIGESTS_DIR):  # ".<name>.<token>.tmp", ".probe-*"
+            if d.is_dir():
+                yield from (p for p in d.iterdir() if p.name.startswith(".") and p.is_file()
+                            and (p.name.endswith(".tmp") or p.name.startswith(".probe-")))
+
+    def dead_leftovers(self) -> list[Path]:
+        """The :meth:`leftovers` whose owner is gone (see :func:`owner.is_dead_leftover`)."""
+        return [p for p in self.leftovers() if owner.is_dead_leftover(p)]
+
+    def reap(self) -> list[Path]:
+        """Remove dead leftovers (only in a store of ours; best effort, never raises); returns what went."""
+        if self.kind() != "store":
+            return []
+        gone = []
+        for p in self.dead_leftovers():
+            try:
+                shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
+                gone.append(p)
+            except OSError:
+                continue
+        return gone
 
     def record_run(self, image_digest: str, record: dict) -> None:
+        self.prepare_write()
         atomic_write_text(self.root / RUNS_DIR / f"{image_digest}.json", json.dumps(record, sort_keys=True, indent=1))
 
     def last_run(self, image_digest: str) -> dict | None:

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 from animallift.engine.spec import PipelineSpec
@@ -84,8 +83,9 @@ def draw_png(spec: PipelineSpec, path: str | os.PathLike, statuses: dict[str, st
     ax.set_title(f"{Path(spec.source).name}", fontsize=10)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png", dir=path.parent)
-    os.close(fd)
+    from animallift.engine.owner import token
+
+    tmp = path.parent / f".{path.stem}.{token()}.tmp.png"  # not mkstemp: the picture gets normal permissions
     try:
         fig.savefig(tmp, dpi=110, bbox_inches="tight")
         os.replace(tmp, path)

@@ -32,9 +32,12 @@ def store(tmp_path):
 
 @pytest.fixture
 def image(tmp_path):
-    p = tmp_path / "cat.bin"
-    p.write_bytes(bytes(range(256)) * 8)
-    return p
+    """A real (random) 64x48 PNG: the CLI checks that photos decode before it runs anything."""
+    import numpy as np
+
+    from animallift.imaging import write_png
+
+    return write_png(tmp_path / "cat.png", np.random.default_rng(7).integers(0, 256, (48, 64, 3), dtype=np.uint8))
 
 
 @pytest.fixture

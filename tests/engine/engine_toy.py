@@ -2,7 +2,8 @@
 
 Used by the engine tests and benchmarks/bench_pipeline.py (the real stages need trained torch models).
 Each stage appends its name to the file named by $TOY_LOG, if set: an account of what ran that does not
-depend on the engine's own records. An image whose bytes start with b"FAIL" makes encode raise.
+depend on the engine's own records. An image whose bytes start with b"FAIL", or whose file name starts with
+"fail", makes encode raise (a bug); b"BADI" / "badi" makes it raise InputError (a bad input).
 """
 from __future__ import annotations
 
@@ -36,9 +37,10 @@ class EncodeP:
 def encode(p: EncodeP, *, image: ImageInput):
     _log("encode")
     data = np.frombuffer(open(image.path, "rb").read(), np.uint8)
-    if data[:4].tobytes() == b"FAIL":
+    name = os.path.basename(image.path)
+    if data[:4].tobytes() == b"FAIL" or name.startswith("fail"):
         raise ValueError("toy encoder cannot read this image")
-    if data[:4].tobytes() == b"BADI":
+    if data[:4].tobytes() == b"BADI" or name.startswith("badi"):
         raise InputError("toy image is marked bad; give another image")
     hist = np.bincount(data, minlength=256).astype(np.float32)
     feat = hist.reshape(p.dim, -1).sum(1) * p.scale / max(1, data.size)

@@ -59,26 +59,35 @@ def test_explain_messages(capsys, env):
     assert "geometry        cached" in out
 
 
+def _copy_as(env, name):
+    import shutil
+
+    return str(shutil.copy(env["image"], env["tmp"] / name))
+
+
 def test_failure_prints_resume_command(capsys, env):
-    bad = env["tmp"] / "bad.bin"
-    bad.write_bytes(b"FAIL" + bytes(64))
-    rc = cli.main(["run", str(bad), env["image"], "-o", env["out"], "--scheduler", "sync", *env["base"],
+    """The hint repeats the command for the failed image: same flags, --json kept, and --force kept for a
+    forced stage that did not recompute for it (its old entry must not be served), dropped when it did."""
+    bad = _copy_as(env, "fail.png")
+    rc = cli.main(["run", bad, env["image"], "-o", env["out"], "--scheduler", "sync", *env["base"],
                    "--set", "fur.res=4", "--force", "fur"])
     err = capsys.readouterr().err
     assert rc == 1
     assert "stage encode failed: ValueError: toy encoder cannot read this image" in err
-    assert f"resume with: pipeline run {bad} -o {env['out']} --set fur.res=4 --pipeline" in err
-    assert "--force" not in err.split("resume with:")[1]
+    hint = err.split("resume with: ")[1].strip()
+    assert hint.startswith(f"pipeline run {bad} -o {env['out']} --set fur.res=4 --force fur --pipeline")
+    rc = cli.main(["run", bad, "-o", env["out"], "--json", *env["base"], "--force", "encode"])
+    err = capsys.readouterr().err
+    assert rc == 1 and err.split("resume with: ")[1].strip().endswith("--json")
 
 
 def test_stage_input_error_is_one_line_exit_2(capsys, env):
-    bad = env["tmp"] / "bad.bin"
-    bad.write_bytes(b"BADI" + bytes(64))
-    rc = cli.main(["run", str(bad), "-o", env["out"], "--scheduler", "sync", *env["base"]])
+    bad = _copy_as(env, "badi.png")
+    rc = cli.main(["run", bad, "-o", env["out"], "--scheduler", "sync", *env["base"]])
     err = capsys.readouterr().err
     assert rc == 2
-    assert f"error: {bad}: stage encode failed: toy image is marked bad; give another image" in err
-    assert "Traceback" not in err and not (Path(env["out"]) / "bad").exists()
+    assert err == f"error: {bad}: stage encode failed: toy image is marked bad; give another image\n"
+    assert not (Path(env["out"]) / "badi").exists()
 
 
 def test_bad_spec_is_one_line_exit_2(capsys, env):
