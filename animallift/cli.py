@@ -14,8 +14,16 @@ from animallift import __version__
 from animallift.errors import AnimalLiftError
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """Misuse (an unknown flag, a missing argument) is one line on stderr naming the fix, exit code 2, as for
+    every other bad input (argparse's default prints the usage block first)."""
+
+    def error(self, message: str):
+        self.exit(2, f"error: {message}; see `{self.prog} --help`\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="pipeline", description="AnimalLift: photo of a quadruped -> rigged USD asset")
+    parser = _OneLineParser(prog="pipeline", description="AnimalLift: photo of a quadruped -> rigged USD asset")
     parser.add_argument("--version", action="version", version=f"animallift {__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB")
     import animallift.commands as commands
