@@ -51,9 +51,10 @@ class CageParams:
     skull_length: float = 1.0
     """Spacing of the cranium rings along the head axis (a short, round skull without a smaller muzzle)."""
     forehead: float = 0.0
-    """Domed forehead / deep stop: raises the top of the cranium and the stop (cats, pugs); negative flattens."""
+    """Domed forehead / deep stop: raises the top of the cranium and the stop (cats, pugs) and leans the ears
+    forward (pricked); negative flattens."""
     mane: float = 0.0
-    """Bulk around neck, throat and back of the skull (a lion's mane, a ruff)."""
+    """Bulk around neck and throat, tallest right behind the skull (a lion's mane, a ruff); the cranium is left as is."""
     shoulder_mass: float = 0.0
     """Muscle over the shoulder blades and upper forelegs (a bear's hump, a lion's forehand)."""
     haunch_mass: float = 0.0
@@ -143,6 +144,7 @@ _EAR = np.array([
     [0.078, 0.012, 0.011, 0.020],
     [0.110, 0.016, 0.007, 0.013],
 ])
+_EAR_LEAN_PER_FOREHEAD = 0.22  # radians of forward ear lean per unit of the forehead key (0 at the mean)
 _EAR_ATTACH = (11, 4)     # between skull rings 11 and 12, angular face 4 (120°–150°, upper left)
 # Tail: rings (dx back from the rump cap centre, dz, half-size); almost horizontal with a slight droop (SMAL).
 _TAIL = np.array([
@@ -189,7 +191,10 @@ def _body_rings(p: CageParams) -> np.ndarray:
     body[11:, :2] += body[10, :2] - neck_end_old
     body[8:11, 2:] *= p.neck_thickness
     # mane / ruff: neck, throat and the back of the skull get bulk; the shoulders a little
-    body[7:12, 2:] *= (1.0 + p.mane * np.array([0.08, 0.30, 0.36, 0.34, 0.16]))[:, None]
+    # (columns w, h_up, h_down: a mane stands tallest right behind the skull, a collar framing the head; the
+    # cranium rings 11+ stay untouched so the measured skull breadth — the cephalic index fit — ignores the mane)
+    body[7:11, 2:] *= 1.0 + p.mane * np.array([[0.08, 0.10, 0.08], [0.30, 0.40, 0.34], [0.42, 0.56, 0.46],
+                                               [0.52, 0.62, 0.50]])
     # muscle masses: shoulders (withers hump) and haunches; the waist between them
     body[6:8, 2] *= 1.0 + p.shoulder_mass * np.array([0.06, 0.12])
     body[6:9, 3] *= 1.0 + p.shoulder_mass * np.array([0.06, 0.16, 0.08])
@@ -426,8 +431,14 @@ def build_cage(params: CageParams | None = None) -> Cage:
                 # droop: rotate about the x axis through the ear base, tipping the ear outwards and down
                 th = side * p.ear_droop
                 rot = np.array([[1, 0, 0], [0, np.cos(th), -np.sin(th)], [0, np.sin(th), np.cos(th)]])
-                c = fc + rot @ rel
+                # a domed skull carries its ears pricked forward (cats, lions, bears): lean about the y axis
+                # (skipped at 0 so the mean cage stays byte-identical)
                 a0 = np.array([1.0, 0, 0])
+                ph = _EAR_LEAN_PER_FOREHEAD * p.forehead
+                if ph != 0.0:
+                    lean = np.array([[np.cos(ph), 0, np.sin(ph)], [0, 1, 0], [-np.sin(ph), 0, np.cos(ph)]])
+                    rot, a0 = lean @ rot, lean @ a0
+                c = fc + rot @ rel
                 a1 = rot @ np.array([0, 1.0, 0])
                 pts.append(_ring_around(c, V[q], fc, (a0, a1),
                                         (ax * p.ear_size * p.head_size * max(taper, 0.2),

@@ -29,25 +29,32 @@ _K = {n: i for i, n in enumerate(SHAPE_KEY_NAMES)}
 
 # keys no table figure measures: head carriage, neck, belly line (sculpted by eye per species)
 _SPECIES_BASE: dict[str, dict[str, float]] = {
-    "dog": {"neck_raise": 0.0, "leg_taper": 0.6, "shoulder_mass": 0.2, "haunch_mass": 0.3, "waist": 0.2},
-    # cat: round short skull with a domed forehead, supple tucked waist, strong haunches, small round paws
-    "cat": {"neck_raise": -0.5, "neck_length": -1.5, "neck_thickness": 0.3, "chest_depth": -0.6, "belly_depth": 0.2,
-            "limb_thickness": -0.1, "forehead": 1.2, "leg_taper": 0.5, "waist": 0.6,
-            "haunch_mass": 0.8, "shoulder_mass": 0.3, "paw_size": -0.4},
+    # Labrador-like: head carried high on a thick neck, broad deep chest, an otter tail
+    "dog": {"neck_raise": 0.6, "neck_thickness": 0.3, "chest_width": 0.3, "chest_depth": 0.4, "tail_thickness": 0.4,
+            "leg_taper": 0.4, "shoulder_mass": 0.2, "haunch_mass": 0.3},
+    # cat: round short skull with a domed forehead and pricked ears, head held up on a short neck, supple tucked
+    # waist, strong haunches, short sturdy legs with small round paws
+    "cat": {"neck_raise": 0.3, "neck_length": -0.9, "neck_thickness": 0.9, "chest_depth": -0.2, "belly_depth": 0.2,
+            "limb_thickness": 1.4, "forehead": 1.6, "leg_taper": 0.2, "waist": 0.5,
+            "haunch_mass": 1.2, "shoulder_mass": 0.3, "paw_size": -0.3},
     "fox": {"neck_raise": -0.3, "neck_length": -0.6, "chest_depth": -0.3, "limb_thickness": -0.4, "leg_taper": 0.5,
             "waist": 0.4, "paw_size": -0.4, "forehead": 0.2},
-    "wolf": {"neck_raise": -0.4, "chest_depth": 0.8, "chest_width": -0.4, "belly_depth": -1.0, "neck_thickness": 0.4,
-             "leg_taper": 0.7, "shoulder_mass": 0.4, "waist": 0.5, "paw_size": 0.6, "mane": 0.3},
+    # wolf: head low in line with the back, narrow keel chest, long legs, a ruff, big paws
+    "wolf": {"neck_raise": -1.0, "chest_depth": 0.8, "chest_width": -0.8, "belly_depth": -1.0, "neck_thickness": 0.5,
+             "leg_taper": 0.7, "shoulder_mass": 0.4, "waist": 0.6, "paw_size": 0.7, "mane": 0.8},
     # bear: plantigrade feet, big paws, a shoulder hump, columnar legs, a round domed head
     "bear": {"neck_raise": -1.3, "neck_length": -1.2, "neck_thickness": 1.6, "belly_depth": 0.8, "limb_thickness": 0.6,
              "plantigrade": 1.0, "paw_size": 1.6, "shoulder_mass": 1.6, "haunch_mass": 0.8, "leg_taper": -0.2,
              "forehead": 0.4},
-    "lion": {"neck_raise": -0.7, "neck_length": -0.6, "neck_thickness": 0.9, "chest_depth": 0.5, "chest_width": 0.3,
+    # lion: big head carried level with the back, heavy forehand, tucked waist
+    "lion": {"neck_raise": 0.3, "neck_length": -0.6, "neck_thickness": 0.9, "chest_depth": 0.5, "chest_width": 0.3,
              "belly_depth": -0.3, "limb_thickness": 0.3, "shoulder_mass": 1.0, "haunch_mass": 0.6, "waist": 0.7,
-             "leg_taper": 0.4, "paw_size": 1.0, "forehead": 0.5},
+             "leg_taper": 0.4, "paw_size": 1.0, "forehead": 1.0},
 }
+# muzzle breadth by species on top of the cephalic-index term (a lion's broad blunt muzzle, a cat's small one)
+_MUZZLE_WIDTH_BASE = {"dog": 0.2, "cat": -0.6, "fox": 0.0, "wolf": 0.0, "bear": 0.0, "lion": 1.2}
 # manes and ruffs by table id (males of the maned lions; the mane's fur length comes from the groom)
-_MANE = {"lion": 1.0, "white_lion": 1.0, "asiatic_lion": 0.6}
+_MANE = {"lion": 2.2, "white_lion": 2.2, "asiatic_lion": 1.3}
 _COAT_MANE = {"long": 0.35, "medium": 0.1}  # long-coated breeds carry a ruff
 # ear type → (ear_droop, ear_pointiness); droop unit is 0.8 rad
 _EAR = {"erect": (0.0, 0.6), "semi-erect": (0.6, 0.3), "drop": (1.8, -0.2), "rose": (1.1, 0.0), "button": (1.3, 0.2),
@@ -208,8 +215,10 @@ def fit_coeffs(species: str, m: Morphology, coat_length: str = "short", template
     t = _template(template)
     ev = _evaluator(t)
     c = base_coeffs(species, m, coat_length)
-    c[_K["mane"]] = mane_coeff(species, None, coat_length) if mane is None else float(mane)
-    c[_K["muzzle_width"]] = float(np.clip(_MUZZLE_WIDTH_PER_CI * (m.skull_width - _CI_REF[species]), _LO_MW, _HI_MW))
+    # the species' own ruff (base) plus the breed's mane or coat ruff
+    c[_K["mane"]] += mane_coeff(species, None, coat_length) if mane is None else float(mane)
+    c[_K["muzzle_width"]] = float(np.clip(_MUZZLE_WIDTH_BASE[species] + _MUZZLE_WIDTH_PER_CI * (m.skull_width - _CI_REF[species]),
+                                         _LO_MW, _HI_MW))
     c, r, it = _gauss_newton(ev, _jacobian(t, species).copy(), c, np.log(target_ratios(m)), iterations)
     c = _solve_skull_width(ev, c, m.skull_width)
     c, r, it2 = _gauss_newton(ev, _jacobian(t, species).copy(), c, np.log(target_ratios(m)), max(3, iterations // 4))

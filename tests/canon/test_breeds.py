@@ -84,32 +84,56 @@ def test_old_preset_names_resolve_to_table_entries():
         M.preset("cat", "poodle")
 
 
+# a fixed cross-section of the table for the default run: every species, the extremes of the dogs (toy to giant,
+# flat- to long-faced, drop to erect ears, short- to long-legged) and the breeds whose keys sit at range limits
+REPRESENTATIVE = ("chihuahua", "pug", "french_bulldog", "basset", "labrador_retriever", "german_shepherd",
+                  "borzoi", "great_dane", "shih_tzu", "newfoundland", "tabby", "persian_cat", "siamese_cat",
+                  "egyptian_cat", "red_fox", "arctic_fox", "timber_wolf", "red_wolf", "brown_bear", "ice_bear",
+                  "american_black_bear", "lion", "lioness")
+
+
+def _fit_errors(template, b):
+    """(|relative error| [7] measured by measure.py, any fitted key at its range limit) of one table entry;
+    also checks the height and that the fitter's own measurements agree with measure.py."""
+    fit = M.fit_coeffs(b.species, b.morphology, b.coat.length, template)
+    v, j = template.shape(fit.coeffs)
+    got = measure(template, v, j)
+    m = b.morphology
+    assert abs(got.shoulder_height - m.shoulder_height_m) < 0.01 * m.shoulder_height_m, b.id
+    rel = np.array([got.body_length / m.body_length_m, got.leg_fraction / m.leg_fraction,
+                    got.head_length / m.head_length_m, got.muzzle_ratio / m.muzzle_ratio, got.ear_size / m.ear_size,
+                    (got.tail_length / got.body_length) / (max(m.tail_length_m, 0.01) / m.body_length_m),
+                    got.mass_kg / m.mass_kg]) - 1.0
+    assert np.allclose(rel, np.exp(fit.log_error) - 1.0, atol=0.015), b.id  # fitter measures like measure.py
+    beta = fit.coeffs[M._FIT_IDX]
+    at_limit = bool((np.isclose(beta, M._LO) | np.isclose(beta, M._HI)).any())
+    # each figure within 10 % of the table unless a fitted key sits at its range limit (out of the space's reach)
+    assert at_limit or np.abs(rel).max() < 0.10, (b.id, np.round(rel, 3))
+    return np.abs(rel), at_limit
+
+
+def test_representative_breeds_have_the_tables_morphology(template):
+    """Default run: the fixed cross-section above, each entry fitted and measured (≈ 1.5 s)."""
+    ids = {b.id for b in load_breeds()}
+    assert set(REPRESENTATIVE) <= ids and {get_breed(i).species for i in REPRESENTATIVE} == set(M.SPECIES)
+    errors = np.array([_fit_errors(template, get_breed(i))[0] for i in REPRESENTATIVE])
+    # figures within 10 % among these 23 (measured: 23, 22, 20, 16, 20, 21, 16)
+    within = (errors < 0.10).sum(axis=0)
+    assert (within >= np.array([23, 21, 19, 15, 18, 20, 15])).all(), within
+
+
+@pytest.mark.slow
 def test_mapped_shapes_have_the_tables_morphology(template):
-    """Measure every breed's shape: each figure within 10 % of the table unless a fitted key sits at its range
-    limit (the figure is out of the shape space's reach there); typical errors are far smaller."""
-    errors = []
-    for b in load_breeds():
-        fit = M.fit_coeffs(b.species, b.morphology, b.coat.length, template)
-        v, j = template.shape(fit.coeffs)
-        got = measure(template, v, j)
-        m = b.morphology
-        assert abs(got.shoulder_height - m.shoulder_height_m) < 0.01 * m.shoulder_height_m, b.id
-        rel = np.array([got.body_length / m.body_length_m, got.leg_fraction / m.leg_fraction,
-                        got.head_length / m.head_length_m, got.muzzle_ratio / m.muzzle_ratio, got.ear_size / m.ear_size,
-                        (got.tail_length / got.body_length) / (max(m.tail_length_m, 0.01) / m.body_length_m),
-                        got.mass_kg / m.mass_kg]) - 1.0
-        assert np.allclose(rel, np.exp(fit.log_error) - 1.0, atol=0.015), b.id  # fitter measures like measure.py
-        beta = fit.coeffs[M._FIT_IDX]
-        at_limit = np.isclose(beta, M._LO) | np.isclose(beta, M._HI)
-        assert at_limit.any() or np.abs(rel).max() < 0.10, (b.id, np.round(rel, 3))
-        errors.append(np.abs(rel))
+    """Every breed of the table (≈ 10 s idle, minutes on a loaded machine): per-entry checks as above, plus the
+    table-wide medians and within-10 % counts."""
+    errors = [_fit_errors(template, b)[0] for b in load_breeds()]
     med = np.median(errors, axis=0)
     # ear length has the widest gap: the ear tube starts at a skull face, so short ears stay ≈ 0.3 head lengths
     assert (med < np.array([0.02, 0.03, 0.03, 0.03, 0.10, 0.02, 0.05])).all(), np.round(med, 3)
-    # figures within 10 % of the table, of 147 entries (measured Dec: 146, 137, 118, 109, 79, 122, 94): the rest
-    # are out of reach of the 18 keys (head_size, ear_size, muzzle_length, body_girth at their limits)
+    # figures within 10 % of the table, of 147 entries (measured: 146, 145, 138, 130, 134, 143, 131): the rest
+    # are out of reach of the shape keys (head_size, ear_size, muzzle_length, skull_length at their limits)
     within = (np.array(errors) < 0.10).sum(axis=0)
-    assert (within >= np.array([140, 130, 110, 100, 72, 115, 85])).all(), within
+    assert (within >= np.array([144, 142, 135, 127, 130, 140, 127])).all(), within
 
 
 def test_species_read_apart_in_the_shape(template):
