@@ -28,7 +28,7 @@ stages:
   geometry:
     implementation: model_geometry
     inputs: [encode, recognize]
-    params: {<<: *model, species_from: recognize}
+    params: {<<: *model, shape_prior: confident_breeds, species_from: fused}
 
   fur:
     implementation: model_fur

@@ -6,8 +6,14 @@ The shape is a prior plus the learned head's residual:
   photos), ``head`` (the head's own classifier, trained on renders: the v1 behaviour) or ``fused`` (the two
   mixed by the recognizer's confidence c: c·p_recognizer + (1 − c)·p_head);
 - ``shape_prior: breed_table`` — the shape of the breed-table entries (canon/breeds.yaml, fitted to their real
-  measurements) under the recognizer's breed probabilities (its ``breed_top_k`` most likely breeds).
-``residual`` scales the head's learned residual added to the prior (0 = the prior alone).
+  measurements) under the recognizer's breed probabilities (its ``breed_top_k`` most likely breeds);
+- ``shape_prior: confident_breeds`` (default) — the two mixed by the recognizer's confidence c:
+  c · breed_table + (1 − c) · species_means. On real photos the recognizer is sure (c 0.43–0.99 on the devset,
+  median 0.78) and the asset takes the breed's measured shape — a bear's paws, a lion's mane, a fox's ears —
+  which the head, trained on renders, does not produce for photos (it gives every photo a slender dog); on our
+  renders the recognizer is unsure and the head, trained on them, keeps its lower CD-L1 (MODEL.md).
+``residual`` scales the head's learned residual added to the species-means prior (0 = the prior alone);
+``breed_residual`` the same for the breed-table prior.
 """
 from __future__ import annotations
 
@@ -24,12 +30,14 @@ from animallift.stages._model import (CODE, ModelParams, check_same_model, encod
 
 @dataclass(frozen=True)
 class GeometryParams(ModelParams):
-    shape_prior: Literal["species_means", "breed_table"] = param(
-        "species_means", "the shape the head's residual is added to (module docstring)")
+    shape_prior: Literal["confident_breeds", "species_means", "breed_table"] = param(
+        "confident_breeds", "where the shape comes from (module docstring)")
     species_from: Literal["fused", "recognize", "head"] = param(
         "fused", "species probabilities that mix the species mean shapes (shape_prior species_means)")
     breed_top_k: int = param(5, "breeds of the recognizer mixed into the breed_table prior", ge=1, le=200)
-    residual: float = param(1.0, "weight of the learned head's residual on top of the prior", ge=0.0, le=2.0)
+    residual: float = param(1.0, "weight of the learned head's residual on the species-means prior", ge=0.0, le=2.0)
+    breed_residual: float = param(0.0, "weight of the learned head's residual on the breed-table prior", ge=0.0,
+                                  le=2.0)
 
 
 def _species_mix(p: GeometryParams, recognize, head: dict | None) -> dict | None:
@@ -77,12 +85,20 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
         # the head's residual alone: species probabilities of zero mix no species mean shape in
         zero = {s: torch.zeros(1) for s in SPECIES}
         dv = model.predict_geometry(enc, zero)[0].numpy() - model.geometry.mean_vertices.numpy()
-        if p.shape_prior == "breed_table":
-            v = _breed_prior(template, recognize, p.breed_top_k) + p.residual * dv
-        else:
+        v_breed = v_species = None
+        if p.shape_prior in ("breed_table", "confident_breeds"):
+            v_breed = _breed_prior(template, recognize, p.breed_top_k) + p.breed_residual * dv
+        if p.shape_prior in ("species_means", "confident_breeds"):
             mix = _species_mix(p, recognize, head_probs)
             given = None if mix is None else {s: torch.tensor([w]) for s, w in mix.items()}
-            v = model.predict_geometry(enc, given)[0].numpy() - (1.0 - p.residual) * dv
+            v_species = model.predict_geometry(enc, given)[0].numpy() - (1.0 - p.residual) * dv
+        if v_breed is None or v_species is None:
+            v = v_breed if v_species is None else v_species
+        else:
+            from animallift.recognize.recognition import Recognition
+
+            c = Recognition.from_arrays(recognize).confidence
+            v = c * v_breed + (1.0 - c) * v_species
     v = np.asarray(v, np.float32)
     out = {"vertices": v, "joints": template.regress_joints(v)}
     if head_probs is not None:
@@ -90,7 +106,7 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
     return out
 
 
-DECLARATION = declare(stage="geometry", implementation="model_geometry", version="2",
+DECLARATION = declare(stage="geometry", implementation="model_geometry", version="3",
                       inputs=("encode", "recognize"), params=GeometryParams, codec="npz",
                       code=("animallift.stages.geometry", "animallift.canon.morphology", "animallift.canon.breeds",
                             "animallift.recognize", *CODE),

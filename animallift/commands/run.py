@@ -124,6 +124,8 @@ def main(args) -> int:
     def on_image(i: int, res) -> None:
         if not live:
             return
+        if (warning := asset_warning(res)) is not None:  # e.g. no dog/cat/... recognised: one line, not an error
+            print(f"warning: {res.image}: {warning}", file=sys.stderr, flush=True)
         counts = {}
         for r in res.records.values():
             counts[r.status] = counts.get(r.status, 0) + 1
@@ -155,7 +157,8 @@ def main(args) -> int:
             for label, path in res.outputs.items():
                 print(f"  {label:<15} {path}")
     if args.json:
-        data = [r.to_json() | ({"error": r.error} if r.error else {}) for r in results]
+        data = [r.to_json() | ({"error": r.error} if r.error else {})
+                | ({"warning": w} if (w := asset_warning(r)) is not None else {}) for r in results]
         print(json.dumps(data[0] if len(data) == 1 else data, indent=1))
     return _report_failures(args, results, bool(errors))
 
@@ -185,6 +188,17 @@ def _report_failures(args, results, had_bad_inputs: bool) -> int:
         print("resume with: " + resume_command(args, failed), file=sys.stderr)
         return 1
     return 2 if had_bad_inputs or any(not r.ok for r in results) else 0
+
+
+def asset_warning(res) -> str | None:
+    """The warning the asset carries in its asset.json (the recognizer's "no animal found"), if any."""
+    path = res.outputs.get("metadata")
+    if not path:
+        return None
+    try:
+        return json.loads(Path(path).read_text()).get("warning")
+    except (OSError, ValueError):
+        return None
 
 
 def _line(rec) -> str:

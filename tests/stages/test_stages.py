@@ -121,3 +121,25 @@ def test_recognition_reaches_usd_and_asset_json(real_run):
     noise = json.loads(Path(real_run().outputs["metadata"]).read_text())
     # random noise is no animal: the closest species, with a warning (never a crash)
     assert noise["species_source"] == "recognised" and "warning" in noise and noise["species"] in SPECIES
+
+
+def test_run_prints_the_no_animal_warning(tmp_path, capsys):
+    """A photo without any of our species: exit 0, an asset of the closest species, one warning line."""
+    from animallift.cli import main
+    from animallift.imaging import write_png
+
+    sky = np.zeros((96, 128, 3), np.uint8)
+    sky[:48] = (110, 160, 230)
+    sky[48:] = 120
+    write_png(tmp_path / "road.png", sky)
+    tiny = str(ROOT / "configs" / "tiny.yaml")
+    sets = []
+    for s in ("encode", "geometry", "fur"):
+        sets += ["--set", f"{s}.config={tiny}", "--set", f"{s}.checkpoint="]
+    sets += ["--set", "texture.res=64", "--set", "usd_export.preview=false"]
+    rc = main(["run", str(tmp_path / "road.png"), "-o", str(tmp_path / "out"), "--artifacts",
+               str(tmp_path / "art"), "--pipeline", str(ROOT / "pipeline.yaml"), *sets])
+    err = capsys.readouterr().err
+    assert rc == 0, err
+    warnings = [ln for ln in err.splitlines() if ln.startswith("warning:")]
+    assert len(warnings) == 1 and "no dog, cat, fox, wolf, bear or lion" in warnings[0], err
