@@ -156,7 +156,9 @@ class Store:
             return "empty", None
         if not self.root.is_dir():
             return "foreign", self.root
-        children = sorted(self.root.iterdir())
+        # a marker being written by a concurrent first run (``.<MARKER>.<owner>.tmp``) is ours, not foreign
+        children = sorted(c for c in self.root.iterdir()
+                          if not (c.name.startswith(f".{MARKER}.") and c.name.endswith(".tmp") and c.is_file()))
         if not children:
             return "empty", None
         entries = 0

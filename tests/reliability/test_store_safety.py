@@ -235,3 +235,22 @@ def test_broken_pipe_is_quiet_and_the_run_completes(env):
     err = p.stderr.read().decode()
     assert p.wait(timeout=120) == 0 and err == "", err
     assert (env["out"] / "cat" / "report.json").is_file()
+
+
+def test_a_marker_being_written_by_a_concurrent_first_run_is_not_foreign(tmp_path):
+    """Two first runs on one new folder: the second sees the first's marker temp file, not a foreign folder."""
+    from animallift.engine.store import MARKER, Store
+
+    root = tmp_path / "art"
+    root.mkdir()
+    (root / f".{MARKER}.host@1@2.tmp").write_text("{}")
+    store = Store(root)
+    assert store.kind() == "empty"
+    store.prepare_write()
+    assert store.kind() == "store"
+    (root / "notes.tmp").write_text("mine")  # any other file still makes a folder foreign
+    assert Store(tmp_path / "other").kind() == "empty"
+    other = tmp_path / "user"
+    other.mkdir()
+    (other / "notes.tmp").write_text("mine")
+    assert Store(other).kind() == "foreign"
