@@ -27,7 +27,10 @@ from animallift.canon.shape_space import KEY_UNITS, SHAPE_KEY_NAMES
 SPECIES: tuple[str, ...] = ("dog", "cat", "fox", "wolf", "bear", "lion")
 _K = {n: i for i, n in enumerate(SHAPE_KEY_NAMES)}
 
-# keys no table figure measures: head carriage, neck, belly line (sculpted by eye per species)
+# keys no table figure measures: head carriage, neck, belly line (sculpted by eye per species). Second pass of
+# issue 14: thicker, less tapered legs (the renders' legs read as thin stilts), a domed bear forehead, a broader
+# and deeper lion/bear/wolf muzzle (muzzle_width scales the muzzle rings' width and height together); dogs
+# unchanged (most of the table's fits are dogs')
 _SPECIES_BASE: dict[str, dict[str, float]] = {
     # Labrador-like: head carried high on a thick neck, broad deep chest, an otter tail
     "dog": {"neck_raise": 0.6, "neck_thickness": 0.3, "chest_width": 0.3, "chest_depth": 0.4, "tail_thickness": 0.4,
@@ -41,18 +44,18 @@ _SPECIES_BASE: dict[str, dict[str, float]] = {
             "waist": 0.4, "paw_size": -0.4, "forehead": 0.2},
     # wolf: head low in line with the back, narrow keel chest, long legs, a ruff, big paws
     "wolf": {"neck_raise": -1.0, "chest_depth": 0.8, "chest_width": -0.8, "belly_depth": -1.0, "neck_thickness": 0.5,
-             "leg_taper": 0.7, "shoulder_mass": 0.4, "waist": 0.6, "paw_size": 0.7, "mane": 0.8},
+             "leg_taper": 0.4, "shoulder_mass": 0.4, "waist": 0.6, "paw_size": 0.7, "mane": 0.8, "limb_thickness": 0.5},
     # bear: plantigrade feet, big paws, a shoulder hump, columnar legs, a round domed head
     "bear": {"neck_raise": -1.3, "neck_length": -1.2, "neck_thickness": 1.6, "belly_depth": 0.8, "limb_thickness": 0.6,
              "plantigrade": 1.0, "paw_size": 1.6, "shoulder_mass": 1.6, "haunch_mass": 0.8, "leg_taper": -0.2,
-             "forehead": 0.4},
+             "forehead": 1.0},
     # lion: big head carried level with the back, heavy forehand, tucked waist
     "lion": {"neck_raise": 0.3, "neck_length": -0.6, "neck_thickness": 0.9, "chest_depth": 0.5, "chest_width": 0.3,
-             "belly_depth": -0.3, "limb_thickness": 0.3, "shoulder_mass": 1.0, "haunch_mass": 0.6, "waist": 0.7,
-             "leg_taper": 0.4, "paw_size": 1.0, "forehead": 1.0},
+             "belly_depth": -0.3, "limb_thickness": 0.5, "shoulder_mass": 1.0, "haunch_mass": 0.6, "waist": 0.7,
+             "leg_taper": 0.2, "paw_size": 1.0, "forehead": 1.3},
 }
 # muzzle breadth by species on top of the cephalic-index term (a lion's broad blunt muzzle, a cat's small one)
-_MUZZLE_WIDTH_BASE = {"dog": 0.2, "cat": -0.6, "fox": 0.0, "wolf": 0.0, "bear": 0.0, "lion": 1.2}
+_MUZZLE_WIDTH_BASE = {"dog": 0.2, "cat": -0.6, "fox": 0.0, "wolf": 0.2, "bear": 0.5, "lion": 1.4}
 # manes and ruffs by table id (males of the maned lions; the mane's fur length comes from the groom)
 _MANE = {"lion": 2.2, "white_lion": 2.2, "asiatic_lion": 1.3}
 _COAT_MANE = {"long": 0.35, "medium": 0.1}  # long-coated breeds carry a ruff

@@ -70,6 +70,9 @@ def bake(template, res: int, values: np.ndarray, fill=np.nan) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------- landmarks
+# eye placement on the mean head: (along the muzzle from its back, fraction of its length; lateral, fraction of
+# the head's half width; height above the ring centre, fraction of its half height)
+_EYE_FORWARD = (0.22, 0.6, 0.7)
 @lru_cache(maxsize=4)
 def _landmark_vertices(template) -> dict[str, int]:
     """Vertex ids of the eyes, the nose tip, the chin and the inner-ear centres on the mean template."""
@@ -83,9 +86,15 @@ def _landmark_vertices(template) -> dict[str, int]:
     ring = hv[np.abs(hv[:, 0] - x_eye) < 0.02]
     zc, half_w, half_h = ring[:, 2].mean(), np.abs(ring[:, 1]).max(), 0.5 * np.ptp(ring[:, 2])
     out = {}
+    idx = np.flatnonzero(head)
+    x_fwd = mz[:, 0].min() + _EYE_FORWARD[0] * np.ptp(mz[:, 0])
     for side, s in (("eye_l", 1.0), ("eye_r", -1.0)):
+        # the head-scale reference (the eye position before issue 14's second pass): every face marking is
+        # sized by its spacing, so it stays put while the painted eyes move
         target = np.array([x_eye, s * 0.72 * half_w, zc + 0.62 * half_h])
-        idx = np.flatnonzero(head)
+        out[side + "_ref"] = int(idx[np.argmin(np.linalg.norm(v[idx] - target, axis=1))])
+        # the eye proper sits further forward and higher, nearer the midline: real carnivores look ahead
+        target = np.array([x_fwd, s * _EYE_FORWARD[1] * half_w, zc + _EYE_FORWARD[2] * half_h])
         out[side] = int(idx[np.argmin(np.linalg.norm(v[idx] - target, axis=1))])
     nose = np.flatnonzero(parts == PART_ID["nose"])
     out["nose"] = int(nose[np.argmax(v[nose, 0])])
@@ -99,7 +108,7 @@ def landmarks(template, vertices=None) -> dict[str, np.ndarray]:
     v = template.vertices if vertices is None else np.asarray(vertices)
     ids = _landmark_vertices(template)
     out = {k: v[i].astype(np.float32) for k, i in ids.items()}
-    out["head_scale"] = np.float32(np.linalg.norm(out["eye_l"] - out["eye_r"]))
+    out["head_scale"] = np.float32(np.linalg.norm(out.pop("eye_l_ref") - out.pop("eye_r_ref")))
     return out
 
 

@@ -2,10 +2,13 @@
 
 A groom stores one guide per fur cell; a real coat has far more hairs. Each guide gets children in proportion to
 its density (child strands per guide, ``Groom.density``), scaled so the whole coat uses ``budget`` children.
-A child of guide i sits between i and one of its nearest guides j (weight w ~ U(0, 0.5)): its root and its shape
-(root-relative offsets) are the w-blend of the two guides, its length is jittered, and **clumping** pulls its
-points towards its own guide's strand with weight ``clump · s^γ`` (s = arc parameter 0 → 1), so children gather
-into tufts around their guide at the tips while the roots stay spread over the skin. Colours follow the guides
+A child of guide i sits in the triangle of i and two of its nearest guides j, k (barycentric weights with
+w_j + w_k ≤ ``spread``): its root and its shape (root-relative offsets) are that blend of the three guides, its
+length is jittered, and **clumping** pulls its points towards its own guide's strand with weight
+``clump · u · s^γ`` (s = arc parameter 0 → 1, u ~ U(1 − clump_jitter, 1) per child), so children gather into
+tufts around their guide at the tips while the roots stay spread over the skin. A small per-child tip scatter
+(``scatter`` × the child's length, growing ∝ s²) keeps long coats from combing into regular parallel locks: with
+roots on segments between grid-placed guides and one fixed clump weight, long fur read as corduroy stripes. Colours follow the guides
 (per-point root → tip colours blend the same way), slightly varied per child.
 
 All arrays are in the canonical frame, metres; the points are *posed* guides (children are made after posing, so
@@ -31,6 +34,10 @@ class ChildConfig:
     clump: float = 0.55
     """pull towards the own guide at the tip (0 = none, 1 = tips meet the guide's tip)"""
     clump_power: float = 1.5
+    clump_jitter: float = 0.6
+    """per-child clump weight is clump · U(1 − clump_jitter, 1): tufts with loose strays, not combed cords"""
+    scatter: float = 0.12
+    """tip scatter, as a fraction of the child's length (a random direction per child, ∝ s²)"""
     length_jitter: tuple[float, float] = (0.7, 1.05)
     color_jitter: float = 0.06
     """relative brightness variation per child"""
@@ -73,20 +80,31 @@ def child_strands(points: np.ndarray, colors: np.ndarray, density: np.ndarray, r
     k = min(config.neighbours + 1, m)
     _, nn = cKDTree(roots).query(roots, k=k)
     nn = np.asarray(nn).reshape(m, k)[:, 1:] if k > 1 else np.asarray(nn).reshape(m, 1)
-    other = nn[parent, rng.integers(0, nn.shape[1], c)]
-    w = rng.uniform(0.0, config.spread, c).astype(np.float32)[:, None, None]
+    pick = rng.integers(0, nn.shape[1], (c, 2))
+    other, third = nn[parent, pick[:, 0]], nn[parent, pick[:, 1]]
+    # a uniform point of the triangle (i, j, k), shrunk towards i so that w_j + w_k ≤ spread
+    a, b = rng.random(c), rng.random(c)
+    flip = a + b > 1.0
+    a, b = np.where(flip, 1.0 - a, a), np.where(flip, 1.0 - b, b)
+    wj = (config.spread * a).astype(np.float32)[:, None, None]
+    wk = (config.spread * b).astype(np.float32)[:, None, None]
+    wi = 1.0 - wj - wk
 
     g = pts[:, idx]                                   # guides at the child's points [M,Pc,3]
-    off_i = g[parent] - g[parent, :1]
-    off_j = g[other] - g[other, :1]
-    root = (1 - w[:, 0]) * g[parent, 0] + w[:, 0] * g[other, 0]
-    shape = (1 - w) * off_i + w * off_j
+    off = g - g[:, :1]
+    root = wi[:, 0] * g[parent, 0] + wj[:, 0] * g[other, 0] + wk[:, 0] * g[third, 0]
+    shape = wi * off[parent] + wj * off[other] + wk * off[third]
     shape *= rng.uniform(*config.length_jitter, c).astype(np.float32)[:, None, None]
     child = root[:, None] + shape
     s = np.linspace(0.0, 1.0, pc, dtype=np.float32)[None, :, None]
-    pull = config.clump * s ** config.clump_power
+    u = rng.uniform(1.0 - config.clump_jitter, 1.0, c).astype(np.float32)[:, None, None]
+    pull = config.clump * u * s ** config.clump_power
     child = child + pull * (g[parent] - child)        # clumping towards the own guide's strand
+    seg = np.linalg.norm(np.diff(child, axis=1), axis=2).sum(axis=1)  # child length [C]
+    d = rng.standard_normal((c, 3)).astype(np.float32)
+    d /= np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-8)
+    child = child + (config.scatter * seg)[:, None, None] * s ** 2 * d[:, None, :]
     cc = col[:, idx]
-    ccol = (1 - w) * cc[parent] + w * cc[other]
+    ccol = wi * cc[parent] + wj * cc[other] + wk * cc[third]
     ccol = ccol * (1.0 + config.color_jitter * rng.standard_normal(c).astype(np.float32))[:, None, None]
     return child.astype(np.float32), np.clip(ccol, 0.0, 1.0).astype(np.float32)

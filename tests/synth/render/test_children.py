@@ -1,4 +1,6 @@
 """Child strands interpolated from guides (render/children.py)."""
+from dataclasses import replace
+
 import numpy as np
 
 from animallift.synth.render.children import ChildConfig, child_strands
@@ -33,8 +35,9 @@ def test_children_follow_density_and_are_seeded():
 def test_clumping_pulls_tips_to_the_guide():
     pts, cols = _guides(seed=2)
     dens = np.ones(len(pts))
-    loose = child_strands(pts, cols, dens, np.random.default_rng(3), ChildConfig(budget=2000, clump=0.0))[0]
-    tight = child_strands(pts, cols, dens, np.random.default_rng(3), ChildConfig(budget=2000, clump=0.9))[0]
+    cfg = ChildConfig(budget=2000, scatter=0.0, clump_jitter=0.0)  # the clump pull alone
+    loose = child_strands(pts, cols, dens, np.random.default_rng(3), replace(cfg, clump=0.0))[0]
+    tight = child_strands(pts, cols, dens, np.random.default_rng(3), replace(cfg, clump=0.9))[0]
     # same parents (same draws); the tips of clumped children sit much closer to their nearest guide tip
     from scipy.spatial import cKDTree
     tree = cKDTree(pts[:, -1])
@@ -46,3 +49,15 @@ def test_zero_budget_gives_no_children():
     pts, cols = _guides()
     c, col = child_strands(pts, cols, np.ones(len(pts)), np.random.default_rng(0), ChildConfig(budget=0))
     assert c.shape[0] == 0 and col.shape[0] == 0
+
+
+def test_tip_scatter_moves_tips_not_roots():
+    pts, cols = _guides(seed=4)
+    dens = np.ones(len(pts))
+    cfg = ChildConfig(budget=2000, clump=0.0)
+    calm = child_strands(pts, cols, dens, np.random.default_rng(5), replace(cfg, scatter=0.0))[0]
+    wild = child_strands(pts, cols, dens, np.random.default_rng(5), replace(cfg, scatter=0.2))[0]
+    assert np.allclose(calm[:, 0], wild[:, 0])  # same draws, roots stay on the skin
+    length = np.linalg.norm(np.diff(calm, axis=1), axis=2).sum(axis=1)
+    moved = np.linalg.norm(wild[:, -1] - calm[:, -1], axis=1)
+    assert np.allclose(moved, 0.2 * length, rtol=1e-3, atol=1e-6)  # tips move by scatter × length
