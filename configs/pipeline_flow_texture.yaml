@@ -39,7 +39,7 @@ stages:
   texture_flow:
     implementation: model_texture_flow
     inputs: [encode]
-    params: {<<: *model, steps: 50, cfg_scale: 3.0, seed: 0}
+    params: {<<: *model, steps: 8, sampler: euler, cfg_scale: 3.0, seed: 0}   # 8: quality stops improving (MODEL.md)
 
   ae_decode:
     implementation: model_ae_decode
