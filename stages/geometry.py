@@ -1,6 +1,6 @@
 """geometry: encoder features + what the recognizer read -> canonical mesh vertices (template topology), joints.
 
-The shape is a prior plus the learned head's residual:
+Domain code: :mod:`animallift.recognize.shape_prior`. The shape is a prior plus the learned head's residual:
 - ``shape_prior: species_means`` — the species mean shapes stored in the head (means of its training renders),
   mixed by species probabilities from ``species_from``: ``recognize`` (the ImageNet recognizer, trained on real
   photos), ``head`` (the head's own classifier, trained on renders: the v1 behaviour) or ``fused`` (the two
@@ -40,34 +40,6 @@ class GeometryParams(ModelParams):
                                   le=2.0)
 
 
-def _species_mix(p: GeometryParams, recognize, head: dict | None) -> dict | None:
-    """{species: probability} that mixes the species mean shapes, or None for the head's own classifier."""
-    from animallift.canon.morphology import SPECIES
-    from animallift.recognize.recognition import Recognition
-
-    rec = Recognition.from_arrays(recognize)
-    given = {s: float(v) for s, v in zip(SPECIES, rec.species_probs)}
-    if p.species_from == "head":
-        return None
-    if p.species_from == "fused" and head is not None:
-        c = rec.confidence
-        return {s: c * given[s] + (1.0 - c) * head.get(s, 0.0) for s in SPECIES}
-    return given
-
-
-def _breed_prior(template, recognize, k: int) -> np.ndarray:
-    """float64 [N,3]: the template shaped by the recognizer's k most likely breeds (coefficients mixed)."""
-    from animallift.canon.breeds import load_breeds
-
-    probs = np.asarray(recognize["breed_probs"], np.float64)
-    top = np.argsort(-probs, kind="stable")[:k]
-    top = top[probs[top] > 0]
-    table = load_breeds()
-    w = probs[top] / probs[top].sum()
-    coeffs = np.tensordot(w, np.stack([table[i].coeffs() for i in top]), axes=1)
-    return template.shape(coeffs)[0].astype(np.float64)
-
-
 def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
     """-> vertices float32 [N,3], joints float32 [35,3]: canonical frame (zero pose), metres; with a species
     prior in the model (config geometry.species) also head_species_probs float32 [6] (canon.morphology.SPECIES
@@ -75,30 +47,36 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
     import torch
 
     from animallift.canon.morphology import SPECIES
+    from animallift.recognize.recognition import Recognition
+    from animallift.recognize.shape_prior import breed_shape, confidence_blend, species_mix
 
     check_same_model(p, encode, "geometry")
     model, template = load_model(p)
     enc = encoder_output(encode)
+    rec = Recognition.from_arrays(recognize)
+
+    def residual() -> np.ndarray:  # the head's residual alone: species weights of zero mix no mean shape in
+        zero = {s: torch.zeros(1) for s in SPECIES}
+        return model.predict_geometry(enc, zero)[0].numpy() - model.geometry.mean_vertices.numpy()
+
     with torch.inference_mode():
         head = model.predict_species(enc)
         head_probs = None if head is None else {s: float(v[0]) for s, v in head.items()}
-        # the head's residual alone: species probabilities of zero mix no species mean shape in
-        zero = {s: torch.zeros(1) for s in SPECIES}
-        dv = model.predict_geometry(enc, zero)[0].numpy() - model.geometry.mean_vertices.numpy()
         v_breed = v_species = None
         if p.shape_prior in ("breed_table", "confident_breeds"):
-            v_breed = _breed_prior(template, recognize, p.breed_top_k) + p.breed_residual * dv
+            v_breed = breed_shape(template, rec, p.breed_top_k)
+            if p.breed_residual:
+                v_breed = v_breed + p.breed_residual * residual()
         if p.shape_prior in ("species_means", "confident_breeds"):
-            mix = _species_mix(p, recognize, head_probs)
+            mix = species_mix(rec, head_probs, p.species_from)
             given = None if mix is None else {s: torch.tensor([w]) for s, w in mix.items()}
-            v_species = model.predict_geometry(enc, given)[0].numpy() - (1.0 - p.residual) * dv
-        if v_breed is None or v_species is None:
-            v = v_breed if v_species is None else v_species
-        else:
-            from animallift.recognize.recognition import Recognition
-
-            c = Recognition.from_arrays(recognize).confidence
-            v = c * v_breed + (1.0 - c) * v_species
+            v_species = model.predict_geometry(enc, given)[0].numpy()
+            if p.residual != 1.0:
+                v_species = v_species - (1.0 - p.residual) * residual()
+    if v_breed is None or v_species is None:
+        v = v_breed if v_species is None else v_species
+    else:
+        v = confidence_blend(rec, v_breed, v_species)
     v = np.asarray(v, np.float32)
     out = {"vertices": v, "joints": template.regress_joints(v)}
     if head_probs is not None:

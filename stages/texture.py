@@ -39,7 +39,7 @@ def texture(p: PhotoCoatParams, *, image: ImageInput, recognize) -> np.ndarray:
     probs = np.asarray(recognize["breed_probs"])
     table = load_breeds()
     top = [table[i].id for i in np.argsort(-probs, kind="stable")[:p.breeds] if probs[i] > 0]
-    cfg = PhotoCoatConfig(res=p.res, candidates_per_breed=p.candidates_per_breed, breeds=p.breeds,
+    cfg = PhotoCoatConfig(res=p.res, candidates_per_breed=p.candidates_per_breed,
                           chroma_keep=p.chroma_keep, lit_median=p.lit_median, seed=p.seed)
     tex, _ = photo_coat(load_template(), species, load_image(image.path).rgb, recognize["mask"], cfg,
                         tuple(top) or None)

@@ -26,7 +26,7 @@ SEED = 0
 _PKG = Path(__file__).resolve().parents[1]
 # Everything coat_texture and quantile_curves execute (tests check this covers their animallift imports).
 SOURCES = ("canon/*.py", "canon/*.yaml", "synth/texture*.py", "synth/noise.py", "synth/groom_fields.py",
-           "photo/colour.py", "coat/photo_coat.py", "errors.py", "atomic.py")
+           "photo/colour.py", "coat/curves.py", "errors.py", "atomic.py")
 _loaded: dict = {}
 
 
@@ -53,7 +53,7 @@ def digest(template) -> str:
 
 def paint_curves(template, species: str, breed: str, s: int, res: int = RES) -> np.ndarray:
     """float64 [Q,3]: quantile curves of the low-resolution recipe coat (breed, colourway seed s)."""
-    from animallift.coat.photo_coat import quantile_curves
+    from animallift.coat.curves import quantile_curves
     from animallift.photo.colour import srgb_to_lab
     from animallift.synth.texture import coat_texture
 

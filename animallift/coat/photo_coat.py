@@ -15,8 +15,9 @@ animal — comes from the photo's animal pixels (the recognizer's mask). Two ste
    chroma deviation, so the recipe's structure (dark saddle, light belly, tabby stripes) stays and the colour
    distribution, median included, becomes the photo's. The nose leather keeps the recipe's colour: it is not coat.
 
-Photo pixels are the mask's interior (eroded, to drop background at the edges), without the brightest and darkest
-2 % (specular highlights, deep shadow). A photo shows coat × shading, and shading only darkens: the texture
+Photo pixels are the coat descriptor's mask interior (eroded, to drop background at the edges; the same pixels
+:mod:`animallift.photo.coat_colour` reads), without the brightest and darkest 2 % (specular highlights, deep
+shadow). A photo shows coat × shading, and shading only darkens: the texture
 (an albedo, which the DCC shades again) takes its median from the photo's ``lit_median`` lightness quantile
 rather than its median (texture rank q ↦ photo rank q^γ with 0.5^γ = lit_median), so a cream coat half in shade
 does not turn grey.
@@ -28,9 +29,9 @@ from functools import lru_cache
 
 import numpy as np
 
+from animallift.coat.curves import QUANTILES, quantile_curves
 from animallift.photo.colour import lab_to_srgb, srgb_to_lab
 
-QUANTILES = np.linspace(0.02, 0.98, 25)
 
 
 @dataclass(frozen=True)
@@ -39,8 +40,6 @@ class PhotoCoatConfig:
     """texture resolution (power of two)."""
     candidates_per_breed: int = 3
     """seeded colourways of each recipe breed considered when picking the recipe."""
-    breeds: int = 5
-    """the recognizer's likeliest breeds whose recipes are the candidates."""
     chroma_keep: float = 0.5
     """share of the recipe's own chroma deviation (per lightness rank) kept on top of the photo's colour."""
     lit_median: float = 0.6
@@ -51,34 +50,15 @@ class PhotoCoatConfig:
 
 
 def animal_pixels(rgb: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """float64 [M,3] CIELAB of the photo's animal pixels: mask > 0.5 eroded by ~1.5 % of the mask's size,
-    without the 2 % lightest and darkest."""
-    from scipy import ndimage
+    """float64 [M,3] CIELAB of the photo's coat pixels: the coat descriptor's mask interior
+    (:func:`animallift.photo.coat_colour.interior_lab`), without the 2 % lightest and darkest."""
+    from animallift.photo.coat_colour import interior_lab
 
-    fg = np.asarray(mask) > (0.5 if mask.dtype.kind == "f" else 127)
-    if fg.sum() > 400:
-        rows, cols = np.nonzero(fg.any(1))[0], np.nonzero(fg.any(0))[0]
-        r = max(1, int(round(0.015 * max(rows[-1] - rows[0], cols[-1] - cols[0]))))
-        inner = ndimage.binary_erosion(fg, iterations=r)
-        if inner.sum() > 0.25 * fg.sum():
-            fg = inner
-    lab = srgb_to_lab(rgb[fg].astype(np.float64))
+    lab = interior_lab(rgb, mask)
     if len(lab) < 50:
         return lab
     lo, hi = np.quantile(lab[:, 0], [0.02, 0.98])
     return lab[(lab[:, 0] >= lo) & (lab[:, 0] <= hi)]
-
-
-def quantile_curves(lab: np.ndarray) -> np.ndarray:
-    """float64 [Q,3]: L* quantiles and the mean a*, b* of the pixels in each lightness rank bin."""
-    order = np.argsort(lab[:, 0], kind="stable")
-    s = lab[order]
-    edges = np.linspace(0, len(s), len(QUANTILES) + 1).astype(int)
-    out = np.empty((len(QUANTILES), 3))
-    for i in range(len(QUANTILES)):
-        chunk = s[edges[i]:max(edges[i + 1], edges[i] + 1)]
-        out[i] = [np.median(chunk[:, 0]), chunk[:, 1].mean(), chunk[:, 2].mean()]
-    return out
 
 
 def lit_curves(photo_curves: np.ndarray, lit_median: float) -> np.ndarray:

@@ -119,6 +119,18 @@ def _interior(fg: np.ndarray, cfg: DescriptorConfig) -> np.ndarray:
     return fg
 
 
+def interior_lab(rgb: np.ndarray, mask: np.ndarray, config: DescriptorConfig = DescriptorConfig()) -> np.ndarray:
+    """float64 [P,3] CIELAB of the coat pixels every coat statistic reads: the mask's interior (eroded, away from
+    the background at the edges) at the descriptor's working size; [0,3] for an empty mask. ``mask``: float
+    [H,W] in [0,1] or uint8 [H,W] (255 = animal)."""
+    mask = np.asarray(mask)
+    mask = mask.astype(np.float32) / 255.0 if mask.dtype == np.uint8 else mask.astype(np.float32)
+    rgb, fg, _ = _resize_inputs(np.clip(np.asarray(rgb, dtype=np.float32), 0, 1), mask, config.long_side, None)
+    if not fg.any():
+        return np.zeros((0, 3))
+    return srgb_to_lab(rgb[_interior(fg, config)].astype(np.float64))
+
+
 def robust_median(lab: np.ndarray, low: float, high: float) -> np.ndarray:
     """lab [P,3] -> [3]: marginal median over the pixels whose L* is within the [low, high] percentiles."""
     lo, hi = np.percentile(lab[:, 0], [low, high])

@@ -141,23 +141,21 @@ def recognize(image, config: RecognizeConfig = RecognizeConfig()) -> Recognition
     from animallift.recognize.classifier import imagenet_probabilities
     from animallift.recognize.species_map import species_scores
 
+    if config.species and config.species not in SPECIES:
+        raise InputError(f"recognize.species {config.species!r} is not one of {', '.join(SPECIES)}; "
+                         f"set e.g. --set recognize.species=cat, or \"\" to recognise it")
     rgb = image.rgb
-    h, w = rgb.shape[:2]
     box, mask = _locate(image, config)
     crop = square_box(box, config.margin)
     probs = imagenet_probabilities(rgb, tuple(int(v) for v in crop), config.flip, config.whole_frame)
     species_probs, mass = species_scores(probs)
     overridden = bool(config.species)
     if overridden:
-        if config.species not in SPECIES:
-            raise InputError(f"recognize.species {config.species!r} is not one of {', '.join(SPECIES)}; "
-                             f"set e.g. --set recognize.species=cat, or \"\" to recognise it")
         species_probs = np.eye(len(SPECIES), dtype=np.float32)[SPECIES.index(config.species)]
     species = SPECIES[int(np.argmax(species_probs))]
     top = np.argsort(-probs, kind="stable")[:5]
     return Recognition(species_probs, breed_probabilities(probs, species), top.astype(np.int64),
-                       probs[top].astype(np.float32), mass, crop, np.asarray(box, np.float32),
-                       mask, overridden,
+                       probs[top].astype(np.float32), mass, crop, np.asarray(box, np.float32), mask, overridden,
                        config.min_animal_mass)
 
 

@@ -46,7 +46,7 @@ def _imports(path: Path) -> set[str]:
 
 def test_digest_sources_cover_the_coat_code_imports():
     covered = {p.resolve() for p in C.source_files()}
-    todo, seen = ["animallift.synth.texture", "animallift.coat.photo_coat"], set()
+    todo, seen = ["animallift.synth.texture", "animallift.coat.curves"], set()
     while todo:
         mod = todo.pop()
         if mod in seen:
