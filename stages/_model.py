@@ -19,10 +19,6 @@ import numpy as np
 
 from animallift.engine.params import param
 
-CODE: tuple[str, ...] = ()
-"""Extra code-digest modules of the model stages: none — the digest follows each stage module's imports
-(this module, animallift.model, animallift.canon, ...); kept so declarations that splat it still work."""
-
 
 @dataclass(frozen=True)
 class ModelParams:

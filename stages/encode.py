@@ -15,7 +15,7 @@ import numpy as np
 
 from animallift.engine.params import param
 from animallift.engine.stage import ImageInput, declare
-from animallift.stages._model import CODE, ModelParams, load_model, model_id, package_weight_files
+from animallift.stages._model import ModelParams, load_model, model_id, package_weight_files
 
 
 @dataclass(frozen=True)
@@ -45,5 +45,4 @@ def encode(p: EncodeParams, *, image: ImageInput, recognize) -> dict[str, np.nda
 
 DECLARATION = declare(stage="encode", implementation="model_encode", version="3", inputs=("image", "recognize"),
                       params=EncodeParams, codec="npz",
-                      code=("animallift.stages.encode", "animallift.imaging", "animallift.preprocess", *CODE),
                       fn=encode, files=package_weight_files)

@@ -24,7 +24,7 @@ import numpy as np
 
 from animallift.engine.params import param
 from animallift.engine.stage import declare
-from animallift.stages._model import (CODE, ModelParams, check_same_model, encoder_output, load_model,
+from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
                                       package_weight_files)
 
 
@@ -86,6 +86,4 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
 
 DECLARATION = declare(stage="geometry", implementation="model_geometry", version="3",
                       inputs=("encode", "recognize"), params=GeometryParams, codec="npz",
-                      code=("animallift.stages.geometry", "animallift.canon.morphology", "animallift.canon.breeds",
-                            "animallift.recognize", *CODE),
                       fn=geometry, files=package_weight_files)

@@ -40,8 +40,4 @@ def recognize(p: RecognizeParams, *, image: ImageInput) -> dict[str, np.ndarray]
 
 DECLARATION = declare(stage="recognize", implementation="imagenet_recognize", version="1", inputs=("image",),
                       params=RecognizeParams, codec="npz",
-                      code=("animallift.stages.recognize", "animallift.recognize", "animallift.photo",
-                            "animallift.imaging", "animallift.preprocess", "animallift.canon.breeds",
-                            "animallift.canon.morphology", "animallift.model.efficientnet",
-                            "animallift.model.encoders"),
                       fn=recognize, files=package_weight_files)

@@ -48,6 +48,4 @@ def texture(p: PhotoCoatParams, *, image: ImageInput, recognize) -> np.ndarray:
 
 DECLARATION = declare(stage="texture", implementation="photo_coat", version="1", inputs=("image", "recognize"),
                       params=PhotoCoatParams, codec="image",
-                      code=("animallift.stages.texture", "animallift.coat", "animallift.photo.colour",
-                            "animallift.synth", "animallift.canon", "animallift.imaging"),
                       fn=texture)

@@ -109,10 +109,4 @@ def usd_export(p: UsdParams, *, recognize, encode, geometry, texture, strand_reb
 
 DECLARATION = declare(stage="usd_export", implementation="usd_skel_export", version="2",
                       inputs=("recognize", "encode", "geometry", "texture", "strand_rebuild"), params=UsdParams,
-                      codec="directory", code=("animallift.stages.usd_export", "animallift.usd", "animallift.canon",
-                                               "animallift.synth.render", "animallift.imaging",
-                                               "animallift.atomic", "animallift.recognize", "animallift.preprocess",
-                                               "animallift.canon.breeds", "animallift.fur",
-                                               "animallift.anim", "animallift.synth.poses",
-                                               "animallift.synth.pose_apply", "animallift.synth.pose_limits"),
-                      fn=usd_export)
+                      codec="directory", fn=usd_export)
