@@ -50,6 +50,14 @@ class GeometryHead(nn.Module):
         nn.init.zeros_(self.mlp[-1].weight)
         nn.init.zeros_(self.mlp[-1].bias)
 
+    def pooled(self, tokens: torch.Tensor) -> torch.Tensor:
+        """tokens [B,L,D] -> the pooled feature [B,D] that the shape MLP and the species classifier read (the
+        prior-first head of model/prior_geometry.py reads it too)."""
+        x = tokens
+        for blk in self.blocks:
+            x = blk(x)
+        return self.pool(self.norm(x))
+
     def offsets_and_logits(self, tokens: torch.Tensor, species_probs: torch.Tensor | None = None
                            ) -> tuple[torch.Tensor, torch.Tensor | None]:
         """tokens [B,L,D] -> (dV [B,N,3] metres, species logits [B,K] or None without a species prior).
@@ -57,10 +65,7 @@ class GeometryHead(nn.Module):
         ``species_probs`` [B,K] (the config's species order, rows summing to 1) replaces the head's own classifier
         in mixing the species mean shapes: a recognizer trained on real photos knows the species better than a
         classifier trained on our renders (MODEL.md)."""
-        x = tokens
-        for blk in self.blocks:
-            x = blk(x)
-        h = self.pool(self.norm(x))
+        h = self.pooled(tokens)
         dv = self.mlp(h).view(tokens.shape[0], -1, 3)
         if not self.species:
             return dv, None

@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from animallift.engine.contract import out
 from animallift.engine.stage import declare
 from animallift.stages._model import ModelParams, check_same_model, load_model, package_weight_files
 
@@ -25,4 +26,4 @@ def ae_decode(p: AeDecodeParams, *, texture_flow) -> np.ndarray:
 
 
 DECLARATION = declare(stage="ae_decode", implementation="model_ae_decode", version="1", inputs=("texture_flow",),
-                      params=AeDecodeParams, codec="image", fn=ae_decode, files=package_weight_files)
+                      params=AeDecodeParams, codec="image", outputs=out("uint8", "H", "W", 3), fn=ae_decode, files=package_weight_files)

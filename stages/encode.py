@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from animallift.engine.contract import out
 from animallift.engine.params import param
 from animallift.engine.stage import ImageInput, declare
 from animallift.stages._model import ModelParams, load_model, model_id, package_weight_files
@@ -44,5 +45,9 @@ def encode(p: EncodeParams, *, image: ImageInput, recognize) -> dict[str, np.nda
 
 
 DECLARATION = declare(stage="encode", implementation="model_encode", version="3", inputs=("image", "recognize"),
-                      params=EncodeParams, codec="npz",
+                      params=EncodeParams, codec="npz", outputs={
+                          "tokens": out("float32", 1, "L", "D"), "intermediate": out("float32", 1, "Li", "D"),
+                          "image": out("float32", 3, "S", "S", doc="the model's input crop"),
+                          "crop_box": out("int64", 4), "model_id": out("uint8", 32),
+                          "color": out("float32", 1, 1, "D", optional=True)},
                       fn=encode, files=package_weight_files)

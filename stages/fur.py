@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from animallift.engine.contract import out
 from animallift.engine.params import param
 from animallift.engine.stage import declare
 from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
@@ -28,4 +29,4 @@ def fur(p: FurParams, *, encode) -> dict[str, np.ndarray]:
 
 
 DECLARATION = declare(stage="fur", implementation="model_fur", version="1", inputs=("encode",), params=FurParams,
-                      codec="npz", fn=fur, files=package_weight_files)
+                      codec="npz", outputs={"offsets": out("float32", "H", "W", "S", 3), "density": out("float32", "H", "W")}, fn=fur, files=package_weight_files)

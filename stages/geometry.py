@@ -7,7 +7,10 @@ Domain code: :mod:`animallift.recognize.shape_prior`. The shape is a prior plus 
   mixed by the recognizer's confidence c: c·p_recognizer + (1 − c)·p_head);
 - ``shape_prior: breed_table`` — the shape of the breed-table entries (canon/breeds.yaml, fitted to their real
   measurements) under the recognizer's breed probabilities (its ``breed_top_k`` most likely breeds);
-- ``shape_prior: confident_breeds`` (default) — the two mixed by the recognizer's confidence c:
+- ``shape_prior: learned`` — the prior-first head (model/prior_geometry.py, trained by ``pipeline
+  train-prior`` on renders read by this pipeline): β = g · β_breed + (1 − g) · β_head + r, its gate g and
+  residual r read from the recognizer's reading and the v1 head's feature, so it learns when the prior holds;
+- ``shape_prior: confident_breeds`` — the two mixed by the recognizer's confidence c:
   c · breed_table + (1 − c) · species_means. On real photos the recognizer is sure (c 0.43–0.99 on the devset,
   median 0.78) and the asset takes the breed's measured shape — a bear's paws, a lion's mane, a fox's ears —
   which the head, trained on renders, does not produce for photos (it gives every photo a slender dog); on our
@@ -22,6 +25,7 @@ from typing import Literal
 
 import numpy as np
 
+from animallift.engine.contract import out
 from animallift.engine.params import param
 from animallift.engine.stage import declare
 from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
@@ -30,7 +34,7 @@ from animallift.stages._model import (ModelParams, check_same_model, encoder_out
 
 @dataclass(frozen=True)
 class GeometryParams(ModelParams):
-    shape_prior: Literal["confident_breeds", "species_means", "breed_table"] = param(
+    shape_prior: Literal["learned", "confident_breeds", "species_means", "breed_table"] = param(
         "confident_breeds", "where the shape comes from (module docstring)")
     species_from: Literal["fused", "recognize", "head"] = param(
         "fused", "species probabilities that mix the species mean shapes (shape_prior species_means)")
@@ -38,12 +42,47 @@ class GeometryParams(ModelParams):
     residual: float = param(1.0, "weight of the learned head's residual on the species-means prior", ge=0.0, le=2.0)
     breed_residual: float = param(0.0, "weight of the learned head's residual on the breed-table prior", ge=0.0,
                                   le=2.0)
+    prior_head: str = param("", "folder of the prior-first head (`pipeline train-prior` RUN/final), read by "
+                                "shape_prior learned", file=True)
+
+
+_PRIOR_HEADS: dict[str, object] = {}
+
+
+def _prior_head(folder: str):
+    """The prior-first head of ``folder``, loaded once per process per content digest."""
+    from animallift.engine.keys import tree_digest
+    from animallift.errors import InputError
+
+    if not folder:
+        raise InputError("geometry.shape_prior learned needs geometry.prior_head (a `pipeline train-prior` "
+                         "RUN/final folder); set it in pipeline.yaml or choose another shape_prior")
+    key = tree_digest(folder)
+    if key not in _PRIOR_HEADS:
+        from model.prior_geometry import load_prior_head
+
+        _PRIOR_HEADS.clear()
+        _PRIOR_HEADS[key] = load_prior_head(folder)
+    return _PRIOR_HEADS[key]
+
+
+_FITS: dict[int, object] = {}
+
+
+def _coefficient_fit(template):
+    from animallift.recognize.shape_prior import CoefficientFit
+
+    if id(template) not in _FITS:
+        _FITS.clear()
+        _FITS[id(template)] = CoefficientFit(template)
+    return _FITS[id(template)]
 
 
 def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
     """-> vertices float32 [N,3], joints float32 [35,3]: canonical frame (zero pose), metres; with a species
     prior in the model (config geometry.species) also head_species_probs float32 [6] (canon.morphology.SPECIES
-    order): the head's own classifier, for comparison with the recognizer."""
+    order): the head's own classifier, for comparison with the recognizer; with shape_prior learned also
+    prior_gate float32 [1]: how much of the shape came from the breed prior."""
     import torch
 
     from animallift.canon.morphology import SPECIES
@@ -59,6 +98,15 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
         zero = {s: torch.zeros(1) for s in SPECIES}
         return model.predict_geometry(enc, zero)[0].numpy() - model.geometry.mean_vertices.numpy()
 
+    if p.shape_prior == "learned":
+        from animallift.recognize.shape_prior import prior_inputs
+
+        x = prior_inputs(model, _coefficient_fit(template), enc, rec, p.breed_top_k)
+        with torch.inference_mode():
+            coeffs, gate = _prior_head(p.prior_head)({k: torch.from_numpy(v) for k, v in x.items()})
+        v = template.shape(coeffs[0].numpy().astype(np.float64))[0]
+        return {"vertices": v, "joints": template.regress_joints(v), "head_species_probs": x["head_probs"][0],
+                "prior_gate": gate[0].numpy().astype(np.float32)}
     with torch.inference_mode():
         head = model.predict_species(enc)
         head_probs = None if head is None else {s: float(v[0]) for s, v in head.items()}
@@ -86,4 +134,7 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
 
 DECLARATION = declare(stage="geometry", implementation="model_geometry", version="3",
                       inputs=("encode", "recognize"), params=GeometryParams, codec="npz",
+                      outputs={"vertices": out("float32", "N", 3), "joints": out("float32", 35, 3),
+                               "head_species_probs": out("float32", 6, optional=True),
+                               "prior_gate": out("float32", 1, optional=True)},
                       fn=geometry, files=package_weight_files)

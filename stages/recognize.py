@@ -11,6 +11,7 @@ from typing import Literal
 
 import numpy as np
 
+from animallift.engine.contract import out
 from animallift.engine.params import param
 from animallift.engine.stage import ImageInput, declare
 from animallift.stages._model import package_weight_files
@@ -29,6 +30,14 @@ class RecognizeParams:
                                          "that no such animal was recognised", ge=0.0, le=1.0)
 
 
+# the arrays of animallift.recognize.recognition.Recognition (its to_arrays / from_arrays)
+RECOGNITION_OUTPUTS = {
+    "species_probs": out("float32", 6), "breed_probs": out("float32", "B"), "top5": out("int64", 5),
+    "top5_probs": out("float32", 5), "animal_mass": out("float32"), "crop_box": out("int64", 4),
+    "animal_box": out("float32", 4), "mask": out("uint8", "H", "W", doc="255 = animal, photo pixels"),
+    "overridden": out("bool"), "min_animal_mass": out("float32")}
+
+
 def recognize(p: RecognizeParams, *, image: ImageInput) -> dict[str, np.ndarray]:
     from animallift.imaging import load_image
     from animallift.recognize.recognition import RecognizeConfig, recognize as read_photo
@@ -39,5 +48,5 @@ def recognize(p: RecognizeParams, *, image: ImageInput) -> dict[str, np.ndarray]
 
 
 DECLARATION = declare(stage="recognize", implementation="imagenet_recognize", version="1", inputs=("image",),
-                      params=RecognizeParams, codec="npz",
+                      params=RecognizeParams, codec="npz", outputs=RECOGNITION_OUTPUTS,
                       fn=recognize, files=package_weight_files)

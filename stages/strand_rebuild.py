@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from animallift.engine.contract import out
 from animallift.engine.params import param
 from animallift.engine.stage import declare
 
@@ -39,4 +40,9 @@ def strand_rebuild(p: StrandParams, *, geometry, fur) -> dict[str, np.ndarray]:
 
 
 DECLARATION = declare(stage="strand_rebuild", implementation="uv_strand_rebuild", version="1",
-                      inputs=("geometry", "fur"), params=StrandParams, codec="npz", fn=strand_rebuild)
+                      inputs=("geometry", "fur"), params=StrandParams, codec="npz",
+                      outputs={"points": out("float32", "M", "P", 3), "widths": out("float32", "M", "P"),
+                               "root_uv": out("float32", "M", 2), "child_count": out("int32", "M"),
+                               "face": out("int64", "M"), "bary": out("float32", "M", 3),
+                               "cell": out("int64", "M", 2), "skin_indices": out("int32", "M", "K"),
+                               "skin_weights": out("float32", "M", "K")}, fn=strand_rebuild)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from animallift.engine.contract import out
 from animallift.engine.params import param
 from animallift.engine.stage import ImageInput, declare
 
@@ -47,5 +48,5 @@ def texture(p: PhotoCoatParams, *, image: ImageInput, recognize) -> np.ndarray:
 
 
 DECLARATION = declare(stage="texture", implementation="photo_coat", version="1", inputs=("image", "recognize"),
-                      params=PhotoCoatParams, codec="image",
+                      params=PhotoCoatParams, codec="image", outputs=out("uint8", "H", "W", 3),
                       fn=texture)

@@ -6,6 +6,7 @@ from typing import Literal
 
 import numpy as np
 
+from animallift.engine.contract import out
 from animallift.engine.params import param
 from animallift.engine.stage import declare
 from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
@@ -34,4 +35,5 @@ def texture_flow(p: TextureFlowParams, *, encode) -> dict[str, np.ndarray]:
 
 
 DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="1", inputs=("encode",),
-                      params=TextureFlowParams, codec="safetensors", fn=texture_flow, files=package_weight_files)
+                      params=TextureFlowParams, codec="safetensors",
+                      outputs={"z": out("float32", "C", "h", "w"), "model_id": out("uint8", 32)}, fn=texture_flow, files=package_weight_files)

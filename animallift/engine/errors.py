@@ -16,6 +16,10 @@ class DeclarationError(PipelineError):
     """A stage implementation is declared inconsistently (programming error in ``stages/*.py``)."""
 
 
+class StageOutputError(PipelineError):
+    """A stage returned a value that breaks its declared outputs (names, dtypes, shapes): a bug in the stage."""
+
+
 class CorruptEntryError(PipelineError):
     """A cache entry failed verification (missing manifest or payload, digest mismatch); it will be recomputed."""
 

@@ -79,22 +79,31 @@ class StageDecl:
     deterministic: bool = True
     wants_ctx: bool = False
     files: Callable[[Any], dict[str, str]] | None = None
+    outputs: Any = None
+    """the declared outputs (:mod:`animallift.engine.contract`), checked on every call; None: undeclared"""
 
     def __call__(self, params: Any, inputs: dict[str, Any], ctx: StageContext) -> Any:
+        from animallift.engine.contract import check_outputs
+
         kwargs = dict(inputs)
         if self.wants_ctx:
             kwargs["ctx"] = ctx
-        return self.fn(params, **kwargs)
+        value = self.fn(params, **kwargs)
+        check_outputs(self.implementation, self.outputs, value)
+        return value
 
 
 def declare(*, stage: str, implementation: str, version: str, inputs: tuple[str, ...], params: type,
             codec: str, fn: Callable[..., Any], code: tuple[str, ...] = (), deterministic: bool = True,
-            files: Callable[[Any], dict[str, str]] | None = None) -> StageDecl:
+            files: Callable[[Any], dict[str, str]] | None = None, outputs: Any = None) -> StageDecl:
     """Check and build a :class:`StageDecl` (raises DeclarationError on any inconsistency).
 
     ``files(params) -> {label: path}`` names extra files whose bytes enter the key (e.g. pretrained weights
     shipped in a package); params declared with ``param(..., file=True)`` are covered without it.
+    ``outputs``: the artifact's contract (:mod:`animallift.engine.contract`): ``{name: out(dtype, *shape)}``
+    for a dict of arrays, one ``out(...)`` for an image; checked whenever the stage runs.
     """
+    from animallift.engine.contract import Out
     from animallift.engine.codecs import CODECS
 
     for label, name in (("stage", stage), ("implementation", implementation)):
@@ -112,8 +121,14 @@ def declare(*, stage: str, implementation: str, version: str, inputs: tuple[str,
     if kw - {"ctx"} != set(inputs):
         raise DeclarationError(f"{implementation}: fn keyword arguments {sorted(kw - {'ctx'})} "
                                f"must equal declared inputs {sorted(inputs)}")
+    if outputs is not None:
+        dict_codec = codec in ("npz", "safetensors")
+        if dict_codec and not (isinstance(outputs, dict) and all(isinstance(v, Out) for v in outputs.values())):
+            raise DeclarationError(f"{implementation}: outputs of a {codec} stage are {{name: out(...)}}")
+        if not dict_codec and not isinstance(outputs, Out):
+            raise DeclarationError(f"{implementation}: outputs of a {codec} stage are one out(...)")
     return StageDecl(stage, implementation, str(version), tuple(inputs), params, codec, tuple(code), fn,
-                     deterministic, wants_ctx, files)
+                     deterministic, wants_ctx, files, outputs)
 
 
 class Registry:

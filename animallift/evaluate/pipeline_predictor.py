@@ -26,14 +26,16 @@ class PipelinePredictor:
     name = "model"
 
     def __init__(self, pipeline: str | Path | None = None, overrides: tuple[str, ...] = (),
-                 texture_source: str | None = None):
+                 texture_source: str | None = None, outputs: tuple[str, ...] | None = None):
         from animallift.engine.spec import load_spec
 
         self.spec = load_spec(pipeline, overrides=tuple(overrides))
         usd = self.spec.stages.get("usd_export")
         # the stage that feeds usd_export's texture input is the texture a user gets
         self.texture_stage = texture_source or (usd.inputs.get("texture", "texture") if usd else "texture")
-        self.needed = self._ancestors(("geometry", "fur", self.texture_stage))
+        # ``outputs``: run only these stages and what they need (e.g. the prior-first head's training
+        # features need recognize and encode alone)
+        self.needed = self._ancestors(outputs or ("geometry", "fur", self.texture_stage))
         self.last: dict = {}
         """the stage values of the latest prediction (e.g. encode's ``image``: the crop the model saw)."""
 

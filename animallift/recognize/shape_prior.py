@@ -14,16 +14,42 @@ from animallift.canon.morphology import SPECIES
 from animallift.recognize.recognition import Recognition
 
 
-def breed_shape(template, rec: Recognition, k: int) -> np.ndarray:
-    """float64 [N,3]: the template shaped by ``rec``'s k most likely breeds (coefficients mixed)."""
+def breed_coeffs(rec: Recognition, k: int) -> np.ndarray:
+    """float64 [K]: the shape coefficients of ``rec``'s k most likely breeds, mixed by their probabilities."""
     from animallift.canon.breeds import load_breeds
 
     probs = np.asarray(rec.breed_probs, np.float64)
     top = np.argsort(-probs, kind="stable")[:k]
     top = top[probs[top] > 0]
     table = load_breeds()
-    coeffs = np.tensordot(probs[top] / probs[top].sum(), np.stack([table[i].coeffs() for i in top]), axes=1)
-    return template.shape(coeffs)[0].astype(np.float64)
+    return np.tensordot(probs[top] / probs[top].sum(), np.stack([table[i].coeffs() for i in top]), axes=1)
+
+
+def breed_shape(template, rec: Recognition, k: int) -> np.ndarray:
+    """float64 [N,3]: the template shaped by ``rec``'s k most likely breeds (coefficients mixed)."""
+    return template.shape(breed_coeffs(rec, k))[0].astype(np.float64)
+
+
+class CoefficientFit:
+    """Shape coefficients of any mesh of the template's topology: least squares of
+    V ≈ a·(V̄ + Σ β_k D_k) + t over (a, a·β, t), then β = (a·β)/a and size = a − 1. The metric is scale and
+    translation free, and so is the fit; a mesh made by ``template.shape`` comes back exactly."""
+
+    def __init__(self, template):
+        mean = template.vertices.astype(np.float64).reshape(-1)
+        dirs = template.shape_dirs.astype(np.float64).reshape(template.shape_dirs.shape[0], -1)
+        n = template.vertices.shape[0]
+        trans = np.zeros((3, n * 3))
+        for axis in range(3):
+            trans[axis, axis::3] = 1.0
+        self._basis_pinv = np.linalg.pinv(np.concatenate([mean[None], dirs, trans]).T)
+        self._keys = dirs.shape[0]
+
+    def __call__(self, vertices: np.ndarray) -> np.ndarray:
+        """[N,3] -> float64 [K] (the template's shape_key_names order, size last)."""
+        x = self._basis_pinv @ np.asarray(vertices, np.float64).reshape(-1)
+        a = float(x[0])
+        return np.concatenate([x[1:1 + self._keys] / a, [a - 1.0]])
 
 
 def species_mix(rec: Recognition, head: dict[str, float] | None, source: str) -> dict[str, float] | None:
@@ -43,3 +69,25 @@ def confidence_blend(rec: Recognition, breed: np.ndarray, species: np.ndarray) -
     measured shape, an unsure one (our renders) the shape the head learned on renders."""
     c = rec.confidence
     return c * breed + (1.0 - c) * species
+
+
+PRIOR_INPUTS = ("pooled", "head_probs", "head_coeffs", "rec_probs", "confidence", "animal_mass", "breed_coeffs")
+"""What the prior-first head (model/prior_geometry.py) reads, in this order."""
+
+
+def prior_inputs(model, fit: CoefficientFit, enc, rec: Recognition, k: int) -> dict[str, np.ndarray]:
+    """The prior-first head's inputs for one photo, float32 rows [1, ·]: the v1 geometry head's pooled feature,
+    its species probabilities and the coefficients of its own shape (CoefficientFit), the recognizer's species
+    probabilities, confidence and animal mass, and the breed-table coefficients of its k likeliest breeds.
+    One owner: the geometry stage and the head's training features (train/prior_geometry.py) both call it."""
+    import torch
+
+    with torch.inference_mode():
+        pooled = model.geometry.pooled(enc.tokens)[0].numpy()
+        head = model.predict_species(enc)
+        head_probs = [float(head[s][0]) if head and s in head else 0.0 for s in SPECIES]
+        own = model.predict_geometry(enc, None)[0].numpy()
+    row = {"pooled": pooled, "head_probs": head_probs, "head_coeffs": fit(own),
+           "rec_probs": rec.species_probs, "confidence": [rec.confidence], "animal_mass": [rec.animal_mass],
+           "breed_coeffs": breed_coeffs(rec, k)}
+    return {name: np.asarray(row[name], np.float32).reshape(1, -1) for name in PRIOR_INPUTS}

@@ -38,3 +38,20 @@ def test_species_mix_fuses_by_confidence_and_blend_follows_it():
     assert np.allclose(confidence_blend(rec, b, a), 0.5)
     sure = _rec(np.eye(6)[0], np.ones(3) / 3, overridden=True)  # set by the user: confidence 1, breed shape
     assert np.allclose(confidence_blend(sure, b, a), 1.0)
+
+
+def test_coefficient_fit_recovers_shape_space_meshes_up_to_scale_and_shift():
+    from animallift.recognize.shape_prior import CoefficientFit
+
+    t = load_template()
+    fit = CoefficientFit(t)
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        c = rng.normal(0.0, 0.6, len(t.shape_key_names))
+        c[-1] = rng.uniform(-0.4, 0.6)
+        v, _ = t.shape(c)
+        assert np.allclose(fit(v), c, atol=1e-4)
+        # moved and rescaled: the same proportions, only the size key changes
+        moved = fit(1.5 * v.astype(np.float64) + np.array([0.3, -2.0, 1.0]))
+        assert np.allclose(moved[:-1], c[:-1], atol=1e-4)
+        assert abs((1 + moved[-1]) - 1.5 * (1 + c[-1])) < 1e-4

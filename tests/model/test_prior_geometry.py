@@ -1,0 +1,72 @@
+"""The prior-first geometry head: untrained it is the confidence rule; it learns; it round-trips to disk."""
+import numpy as np
+import pytest
+import torch
+
+from model.prior_geometry import (PriorGeometryConfig, PriorGeometryHead, load_prior_head,
+                                  scale_free_vertices)
+
+K, D = 5, 8
+
+
+def _inputs(b, rng, confidence=None):
+    p = rng.dirichlet(np.ones(6), b)
+    c = rng.uniform(0.1, 0.9, (b, 1)) if confidence is None else np.full((b, 1), confidence)
+    x = {"pooled": rng.normal(size=(b, D)), "head_probs": p, "head_coeffs": rng.normal(size=(b, K)),
+         "rec_probs": p, "confidence": c, "animal_mass": np.ones((b, 1)), "breed_coeffs": rng.normal(size=(b, K))}
+    return {k: torch.tensor(v, dtype=torch.float32) for k, v in x.items()}
+
+
+def test_untrained_head_is_the_confidence_rule():
+    torch.manual_seed(0)
+    head = PriorGeometryHead(PriorGeometryConfig(feature_dim=D, keys=K)).eval()
+    head.set_coefficient_stats(torch.randn(K), torch.rand(K) + 0.5, torch.tensor([1., 1., 0., 1., 1.]))
+    x = _inputs(7, np.random.default_rng(0))
+    out, gate = head(x)
+    c = x["confidence"]
+    assert torch.allclose(gate, c, atol=1e-5)
+    assert torch.allclose(out, c * x["breed_coeffs"] + (1 - c) * x["head_coeffs"], atol=1e-5)
+
+
+def test_head_learns_to_ignore_a_wrong_prior_and_round_trips(tmp_path):
+    torch.manual_seed(0)
+    rng = np.random.default_rng(1)
+    head = PriorGeometryHead(PriorGeometryConfig(feature_dim=D, keys=K, dropout=0.0, feature_dropout=0.0))
+    head.set_coefficient_stats(torch.zeros(K), torch.ones(K), torch.ones(K))
+    x = _inputs(256, rng, confidence=0.9)
+    target = x["head_coeffs"]  # the sure prior is always wrong here: the head must learn to drop it
+    opt = torch.optim.Adam(head.parameters(), lr=1e-2)
+    first = None
+    for _ in range(300):
+        loss = (head(x)[0] - target).abs().mean()
+        first = first if first is not None else loss.item()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    assert loss.item() < 0.2 * first
+    assert head(x)[1].mean().item() < 0.5  # the gate closed on the breed prior
+    from animallift.train.prior_geometry import save_prior_head
+
+    save_prior_head(head.eval(), tmp_path / "final")
+    again = load_prior_head(tmp_path / "final")
+    assert torch.equal(again(x)[0], head(x)[0])
+
+
+def test_scale_free_vertices_ignore_size():
+    from animallift.canon.template import load_template
+
+    t = load_template()
+    mean = torch.from_numpy(t.vertices.astype(np.float32))
+    dirs = torch.from_numpy(t.shape_dirs.astype(np.float32))
+    c = torch.zeros(2, len(t.shape_key_names))
+    c[0, 0] = 0.5
+    c[1, 0] = 0.5
+    c[1, -1] = 0.7  # bigger, same proportions
+    v = scale_free_vertices(c, mean, dirs)
+    assert torch.allclose(v[0], v[1], atol=1e-5)
+    span = v.amax(1) - v.amin(1)
+    assert torch.allclose(span.amax(-1), torch.ones(2), atol=1e-5)
+    ref, _ = t.shape(c[0].numpy().astype(np.float64))
+    r = torch.from_numpy(ref)
+    r = (r - (r.amin(0) + r.amax(0)) / 2) / (r.amax(0) - r.amin(0)).max()
+    assert torch.allclose(v[0], r, atol=1e-4)
