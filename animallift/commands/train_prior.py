@@ -20,7 +20,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--val-limit", type=int, default=None, help="first N validation samples of each dataset")
     p.add_argument("--steps", type=int, default=3000, help="optimiser steps (default 3000)")
     p.add_argument("--batch-size", type=int, default=64, help="batch size (default 64)")
-    p.add_argument("--lr", type=float, default=1e-3, help="peak learning rate, one-cycle (default 1e-3)")
+    p.add_argument("--lr", type=float, default=1e-3, help="peak learning rate, warm-up then cosine decay (default 1e-3)")
     p.add_argument("--seed", type=int, default=0, help="seed of the batches and prior replacement (default 0)")
     p.add_argument("--features-only", action="store_true", help="build the feature cache and stop")
     p.add_argument("--no-progress", action="store_true", help="no progress output")

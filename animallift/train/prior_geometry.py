@@ -222,7 +222,9 @@ def train_prior(opts: PriorTrainOptions) -> dict:
     head.set_coefficient_stats(torch.from_numpy(mean), torch.from_numpy(np.where(learned, std, 1.0)),
                                torch.from_numpy(learned))
     opt = torch.optim.AdamW(head.parameters(), lr=opts.lr, weight_decay=opts.weight_decay)
-    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=opts.lr, total_steps=opts.steps, pct_start=0.05)
+    warmup = max(1, opts.steps // 20)
+    sched = torch.optim.lr_scheduler.LambdaLR(  # linear warm-up, cosine decay
+        opt, lambda s: min(1.0, (s + 1) / warmup) * 0.5 * (1 + np.cos(np.pi * min(s, opts.steps) / opts.steps)))
 
     def to_t(b):
         return {k: torch.from_numpy(np.asarray(v, np.float32)) for k, v in b.items() if k in PRIOR_INPUTS}
@@ -262,7 +264,7 @@ def train_prior(opts: PriorTrainOptions) -> dict:
         sched.step()
         if step % 25 == 0:
             log.append({"step": step, "split": "train", "lr": sched.get_last_lr()[0], "time_s": time.time() - t0,
-                        "vertex_l1": float(loss)})
+                        "vertex_l1": loss.item()})
     if opts.progress:
         print()
     log.plot()
