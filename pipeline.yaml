@@ -31,7 +31,7 @@ stages:
 
   fur:
     implementation: model_fur
-    inputs: [encode]
+    inputs: [encode, recognize, geometry]
     params: {<<: *model, seed: 0}
 
   # The coat of the photo's animal on the UV layout. The learned texture (the paper's flow + AE decoder) is

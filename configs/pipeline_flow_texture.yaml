@@ -32,7 +32,7 @@ stages:
 
   fur:
     implementation: model_fur
-    inputs: [encode]
+    inputs: [encode, recognize, geometry]
     params: {<<: *model, seed: 0}
 
   # The paper's learned texture: the conditional flow samples a latent, the AE decodes it to the UV image.
