@@ -39,7 +39,7 @@ stages:
   # usd_export's texture input to ae_decode.
   texture:
     implementation: photo_coat
-    inputs: [image, recognize]
+    inputs: [image, recognize, geometry]   # geometry: its head's species, fused with the recognizer's by confidence
     params: {res: 512}
 
   strand_rebuild:

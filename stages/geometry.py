@@ -59,7 +59,7 @@ def _prior_head(folder: str):
                          "RUN/final folder); set it in pipeline.yaml or choose another shape_prior")
     key = tree_digest(folder)
     if key not in _PRIOR_HEADS:
-        from model.prior_geometry import load_prior_head
+        from animallift.model.prior_geometry import load_prior_head
 
         _PRIOR_HEADS.clear()
         _PRIOR_HEADS[key] = load_prior_head(folder)

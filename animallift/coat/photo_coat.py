@@ -19,8 +19,12 @@ Photo pixels are the coat descriptor's mask interior (eroded, to drop background
 :mod:`animallift.photo.coat_colour` reads), without the brightest and darkest 2 % (specular highlights, deep
 shadow). A photo shows coat × shading, and shading only darkens: the texture
 (an albedo, which the DCC shades again) takes its median from the photo's ``lit_median`` lightness quantile
-rather than its median (texture rank q ↦ photo rank q^γ with 0.5^γ = lit_median), so a cream coat half in shade
-does not turn grey.
+rather than its median (texture rank q gets the L* of photo rank q^γ with 0.5^γ = lit_median), so a cream coat
+half in shade does not turn grey. The chroma is lifted as light lifts it: a*, b* of the photo's own rank q,
+scaled by (L*' + 16) / (L* + 16) (CIELAB's cube-root law: more light scales X, Y, Z alike), so a brightened
+ginger stays ginger instead of taking the paler colours of the photo's brighter pixels (chest, highlights).
+
+Which breeds' recipes are candidates: :mod:`animallift.coat.recipe_breeds`.
 """
 from __future__ import annotations
 
@@ -42,7 +46,7 @@ class PhotoCoatConfig:
     """seeded colourways of each recipe breed considered when picking the recipe."""
     chroma_keep: float = 0.5
     """share of the recipe's own chroma deviation (per lightness rank) kept on top of the photo's colour."""
-    lit_median: float = 0.6
+    lit_median: float = 0.7
     """the photo lightness quantile that becomes the texture's median (0.5: no shading compensation)."""
     min_pixels: int = 64
     """fewer animal pixels than this: the photo says too little, the recipe's own colours are kept."""
@@ -62,10 +66,14 @@ def animal_pixels(rgb: np.ndarray, mask: np.ndarray) -> np.ndarray:
 
 
 def lit_curves(photo_curves: np.ndarray, lit_median: float) -> np.ndarray:
-    """The photo's quantile curves [Q,3] re-read at ranks q^γ (0.5^γ = lit_median): shading-compensated."""
+    """The photo's quantile curves [Q,3], shading-compensated: L* re-read at ranks q^γ (0.5^γ = lit_median),
+    a*, b* of the same rank scaled by (L*' + 16) / (L* + 16), as more light would scale them."""
     gamma = np.log(lit_median) / np.log(0.5)
-    q = QUANTILES ** gamma
-    return np.stack([np.interp(q, QUANTILES, photo_curves[:, c]) for c in range(3)], axis=1)
+    out = photo_curves.astype(np.float64).copy()
+    out[:, 0] = np.interp(QUANTILES ** gamma, QUANTILES, photo_curves[:, 0])
+    gain = (out[:, 0] + 16.0) / np.maximum(photo_curves[:, 0] + 16.0, 1e-6)
+    out[:, 1:] = photo_curves[:, 1:] * gain[:, None]
+    return out
 
 
 def _coat_texels(template, res: int) -> np.ndarray:

@@ -192,7 +192,7 @@ def train_prior(opts: PriorTrainOptions) -> dict:
     from animallift.canon.template import load_template
     from animallift.train._io import atomic_write_json
     from animallift.train.logs import LossLog
-    from model.prior_geometry import PriorGeometryConfig, PriorGeometryHead, scale_free_vertices
+    from animallift.model.prior_geometry import PriorGeometryConfig, PriorGeometryHead, scale_free_vertices
 
     torch.manual_seed(opts.seed)
     rng = np.random.default_rng(opts.seed)

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import torch
 
-from model.prior_geometry import (PriorGeometryConfig, PriorGeometryHead, load_prior_head,
+from animallift.model.prior_geometry import (PriorGeometryConfig, PriorGeometryHead, load_prior_head,
                                   scale_free_vertices)
 
 K, D = 5, 8
