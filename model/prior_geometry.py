@@ -35,6 +35,8 @@ class PriorGeometryConfig:
     dropout: float = 0.1
     feature_dropout: float = 0.2
     """dropout on the pooled feature alone: it is the input that overfits the training breeds"""
+    use_feature: bool = True
+    """read the pooled feature at all (False: only the low-dimensional readings and shapes)"""
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -53,7 +55,7 @@ class PriorGeometryHead(nn.Module):
         self.register_buffer("learned", torch.ones(cfg.keys))
         self.feature_norm = nn.LayerNorm(cfg.feature_dim)
         self.feature_drop = nn.Dropout(cfg.feature_dropout)
-        width = cfg.feature_dim + 2 * cfg.species + 2 + 2 * cfg.keys + cfg.keys
+        width = cfg.feature_dim * cfg.use_feature + 2 * cfg.species + 2 + 2 * cfg.keys + cfg.keys
         self.trunk = nn.Sequential(
             nn.Linear(width, cfg.hidden), nn.GELU(), nn.Dropout(cfg.dropout),
             nn.Linear(cfg.hidden, cfg.hidden), nn.GELU(), nn.Dropout(cfg.dropout))
@@ -74,8 +76,8 @@ class PriorGeometryHead(nn.Module):
 
     def forward(self, x: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         breed, head = self.normalise(x["breed_coeffs"]), self.normalise(x["head_coeffs"])
-        feat = self.feature_drop(self.feature_norm(x["pooled"]))
-        h = self.trunk(torch.cat([feat, *(x[k] for k in SCALAR_INPUTS), breed, head, breed - head], dim=-1))
+        feats = [self.feature_drop(self.feature_norm(x["pooled"]))] if self.cfg.use_feature else []
+        h = self.trunk(torch.cat([*feats, *(x[k] for k in SCALAR_INPUTS), breed, head, breed - head], dim=-1))
         c = x["confidence"].clamp(1e-3, 1 - 1e-3)
         gate = torch.sigmoid(self.gate(h) + torch.log(c / (1 - c)))
         z = gate * breed + (1 - gate) * head + self.residual(h)

@@ -51,6 +51,7 @@ class PriorTrainOptions:
     hidden: int = 256
     dropout: float = 0.1
     feature_dropout: float = 0.2
+    use_feature: bool = True
     gt_prior_share: float = 0.3
     """training rows whose reading is replaced by a sure one of the right animal (GT coefficients + noise)"""
     wrong_prior_share: float = 0.1
@@ -186,7 +187,8 @@ def _replace_priors(batch: dict, rng: np.random.Generator, opts: PriorTrainOptio
     return b
 
 
-def train_prior(opts: PriorTrainOptions) -> dict:
+def train_prior(opts: PriorTrainOptions, features: dict[str, dict[str, np.ndarray]] | None = None) -> dict:
+    """Train and write RUN/final; ``features`` {"train": rows, "val": rows} skips the feature builder."""
     import torch
 
     from animallift.canon.template import load_template
@@ -200,8 +202,8 @@ def train_prior(opts: PriorTrainOptions) -> dict:
     t0 = time.time()
     from animallift.evaluate.data import EvalDataset
 
-    feats = {}
-    for split in ("train", "val"):
+    feats = dict(features or {})
+    for split in () if features else ("train", "val"):
         have = [d for d in opts.data if EvalDataset(d).sample_ids(split)]
         if not have:
             raise InputError(f"no {split} samples in {', '.join(map(str, opts.data))}; build them with "
@@ -217,7 +219,8 @@ def train_prior(opts: PriorTrainOptions) -> dict:
     mean_v = torch.from_numpy(template.vertices.astype(np.float32))
     dirs = torch.from_numpy(template.shape_dirs.astype(np.float32))
     cfg = PriorGeometryConfig(feature_dim=tr["pooled"].shape[1], keys=tr["target"].shape[1], hidden=opts.hidden,
-                              dropout=opts.dropout, feature_dropout=opts.feature_dropout)
+                              dropout=opts.dropout, feature_dropout=opts.feature_dropout,
+                              use_feature=opts.use_feature)
     head = PriorGeometryHead(cfg)
     head.set_coefficient_stats(torch.from_numpy(mean), torch.from_numpy(np.where(learned, std, 1.0)),
                                torch.from_numpy(learned))
