@@ -1,6 +1,7 @@
 """usd_export: mesh + texture + strands -> a rigged USD asset (+ texture) and a preview sheet.
 
-Domain code: :func:`animallift.usd.asset.write_asset` (SkelRoot, Skeleton, skinned Body, Fur curves,
+Domain code: :class:`animallift.usd.animal.AnimalAsset` (the typed asset, built from the stages' outputs) and its
+writer :func:`animallift.usd.asset.write_asset` (SkelRoot, Skeleton, skinned Body, Fur curves,
 UsdPreviewSurface) and :func:`animallift.synth.render.render.render_turntable` for the 6 preview views, shown
 beside the model's input crop with the recognizer's mask outline. What the recognizer read (species and their
 probabilities, the top-3 breeds, its confidence, a warning when no animal was found) goes into the SkelRoot's
@@ -81,19 +82,18 @@ def usd_export(p: UsdParams, *, recognize, encode, geometry, texture, strand_reb
     from animallift.atomic import atomic_write_json
     from animallift.canon.template import load_template
     from animallift.imaging import write_png
-    from animallift.usd.asset import write_asset
+    from animallift.recognize.recognition import Recognition
+    from animallift.usd.animal import AnimalAsset
 
     t = load_template()
     strands = _strands(strand_rebuild)
-    from animallift.recognize.recognition import Recognition
-
     info = Recognition.from_arrays(recognize).summary()
     usd_info = {**info, "breeds": {b["breed"]: b["probability"] for b in info["breeds"]}}  # customData: no lists
-    asset = write_asset(ctx.scratch / f"{p.name}.{p.format}", vertices=geometry["vertices"], faces=t.faces,
-                        uv=t.uv, uv_faces=t.uv_faces, joints=geometry["joints"], skin_indices=t.skin_indices,
-                        skin_weights=t.skin_weights, texture=texture, strands=strands,
-                        root_skin=(strand_rebuild["skin_indices"], strand_rebuild["skin_weights"]),
-                        up_axis=p.up_axis, custom_data=usd_info, clips=p.clips)
+    animal = AnimalAsset.from_prediction(
+        t, vertices=geometry["vertices"], joints=geometry["joints"], texture=texture, strands=strands,
+        root_skin=(strand_rebuild["skin_indices"], strand_rebuild["skin_weights"]), custom_data=usd_info,
+        up_axis=p.up_axis)
+    asset = animal.write(ctx.scratch / f"{p.name}.{p.format}", clips=p.clips)
     outputs = {"usd": asset.path.relative_to(ctx.scratch).as_posix()}
     if info:
         atomic_write_json(ctx.scratch / "asset.json", info)
