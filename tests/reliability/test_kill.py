@@ -59,7 +59,11 @@ def test_twenty_kills_then_identical_outputs_and_no_leftovers(tmp_path, tiny_yam
     out, art = tmp_path / "out", tmp_path / "art"
     rng = random.Random(15)
     finished, seen = 0, set()
-    for i in range(KILLS):
+    # at least KILLS kills; on a busy machine a kill can keep missing the work (the timing is relative to the
+    # clean run's), so go on, up to 3 × KILLS, until one of them has left something behind
+    for i in range(3 * KILLS):
+        if i >= KILLS and seen:
+            break
         p = subprocess.Popen(_cmd(img, out, art, tiny_yaml), env=env, stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL)
         time.sleep(rng.uniform(0.2, full))
