@@ -1,15 +1,17 @@
 """Realism report: does the frozen ImageNet classifier believe our renders?
 
     .venv/bin/python benchmarks/bench_realism.py [--n 120] [--seed 99] [--workers 1]
-                                                 [--sheet benchmarks/out/realism_sheet.png] [--docs-sheet PATH]
+                                                 [--crop] [--sheet benchmarks/out/realism_sheet.png] [--docs-sheet PATH]
 
 Builds samples 0..n-1 of ``pipeline datagen --n N --seed S`` in memory (the same ``build_sample`` calls, so the
 renders are byte-identical to a dataset build with the default DatagenConfig), runs the lead's recognizer
 classifier (:func:`animallift.recognize.classifier.imagenet_probabilities`, whole frame + mirror, no crop) and
 sums its classes per species (:func:`animallift.recognize.species_map.species_scores`). Reports species accuracy
-overall and per species, the mean animal mass, the confusion matrix and the CPU seconds per sample.
+overall and per species, the mean animal mass and probability on the true species, the confusion matrix and
+the CPU seconds per sample.
 
-``--sheet`` draws renders beside the devset photos (../shared/photos, research-only: benchmarks/out/ is
+``--crop`` adds the pipeline's second view (the square crop around the render's mask; the bar is on the whole
+frame). ``--sheet`` draws renders beside the devset photos (../shared/photos, research-only: benchmarks/out/ is
 git-ignored); ``--docs-sheet`` draws renders only (safe for docs/).
 """
 from __future__ import annotations
@@ -29,7 +31,8 @@ PHOTOS = ROOT.parent / "shared" / "photos"
 
 
 def _render_range(args) -> list[tuple[int, str, str, np.ndarray, float]]:
-    """Worker: render samples ``indices`` of the build (seed); returns (index, species, breed, rgb uint8, cpu s)."""
+    """Worker: render samples ``indices`` of the build (seed); returns (index, species, breed, rgb uint8, cpu s,
+    animal box x0, y0, x1, y1 of the render's mask)."""
     indices, seed = args
     import torch
 
@@ -44,7 +47,9 @@ def _render_range(args) -> list[tuple[int, str, str, np.ndarray, float]]:
     for i in indices:
         t0 = time.process_time()
         s = build_sample(i, sample_seed(seed, i), cfg, split_map, parts)
-        out.append((i, s["meta"]["species"], s["meta"]["breed"], s["image"], time.process_time() - t0))
+        ys, xs = np.nonzero(np.asarray(s["mask"]) > 127)
+        box = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1) if len(xs) else None
+        out.append((i, s["meta"]["species"], s["meta"]["breed"], s["image"], time.process_time() - t0, box))
     return out
 
 
@@ -58,12 +63,15 @@ def render_samples(n: int, seed: int, workers: int):
     return sorted(rows, key=lambda r: r[0])
 
 
-def classify(rgb_u8: np.ndarray):
-    """(species probabilities [6], animal mass, top ImageNet class) of one render."""
+def classify(rgb_u8: np.ndarray, box=None):
+    """(species probabilities [6], animal mass, top ImageNet class) of one render; ``box`` (the animal's mask
+    box, or None): also classify the square crop around it, as the pipeline's recognizer does."""
     from animallift.recognize.classifier import imagenet_probabilities
+    from animallift.recognize.recognition import RecognizeConfig, square_box
     from animallift.recognize.species_map import species_scores
 
-    probs = imagenet_probabilities(rgb_u8.astype(np.float32) / 255.0, crop_box=None)
+    crop = None if box is None else tuple(int(v) for v in square_box(box, RecognizeConfig().margin))
+    probs = imagenet_probabilities(rgb_u8.astype(np.float32) / 255.0, crop_box=crop)
     scores, mass = species_scores(probs)
     return scores, mass, int(np.argmax(probs))
 
@@ -115,6 +123,9 @@ def main(argv=None) -> int:
     ap.add_argument("--sheet", default=str(ROOT / "benchmarks/out/realism_sheet.png"))
     ap.add_argument("--docs-sheet", default="")
     ap.add_argument("--json", default=str(ROOT / "benchmarks/out/realism.json"))
+    ap.add_argument("--crop", action="store_true",
+                    help="also classify the crop around the render's mask (the pipeline's recognizer view); the "
+                         "issue-14 bar is on the whole frame alone (default)")
     a = ap.parse_args(argv)
 
     import torch
@@ -126,8 +137,8 @@ def main(argv=None) -> int:
     renders = render_samples(a.n, a.seed, a.workers)
     t_render = time.perf_counter() - t0
     rows = []
-    for i, sp, breed, rgb, cpu in renders:
-        scores, mass, top = classify(rgb)
+    for i, sp, breed, rgb, cpu, box in renders:
+        scores, mass, top = classify(rgb, box if a.crop else None)
         rows.append({"index": i, "species": sp, "breed": breed, "predicted": SPECIES[int(np.argmax(scores))],
                      "p_true": float(scores[SPECIES.index(sp)]), "mass": mass, "top_class": top, "cpu_s": cpu})
     right = [r["predicted"] == r["species"] for r in rows]
@@ -136,16 +147,19 @@ def main(argv=None) -> int:
         rs = [r for r in rows if r["species"] == sp]
         per[sp] = {"n": len(rs), "accuracy": float(np.mean([r["predicted"] == sp for r in rs])) if rs else float("nan"),
                    "predicted": {s: sum(r["predicted"] == s for r in rs) for s in SPECIES}}
-    report = {"n": a.n, "seed": a.seed, "accuracy": float(np.mean(right)), "per_species": per,
+    report = {"n": a.n, "seed": a.seed, "crop": bool(a.crop), "accuracy": float(np.mean(right)), "per_species": per,
               "mean_mass": float(np.mean([r["mass"] for r in rows])),
+              "mean_p_true": float(np.mean([r["p_true"] for r in rows])),
               "cpu_s_per_sample": float(np.mean([r["cpu_s"] for r in rows])),
               "wall_s_render": t_render, "rows": rows}
     print(f"species accuracy {report['accuracy']:.1%} on {a.n} renders (seed {a.seed}); "
-          f"mean animal mass {report['mean_mass']:.2f}; CPU s/sample (build_sample) {report['cpu_s_per_sample']:.2f}")
+          f"mean animal mass {report['mean_mass']:.2f}; mean p(true species) {report['mean_p_true']:.3f}; "
+          f"CPU s/sample (build_sample) {report['cpu_s_per_sample']:.2f}{'; whole frame + mask crop' if a.crop else ''}")
     for sp in SPECIES:
         p = per[sp]
         conf = " ".join(f"{s}:{k}" for s, k in p["predicted"].items() if k)
-        print(f"  {sp:5s} n={p['n']:3d} acc={p['accuracy']:.0%}  -> {conf}")
+        pt = np.mean([r["p_true"] for r in rows if r["species"] == sp]) if p["n"] else float("nan")
+        print(f"  {sp:5s} n={p['n']:3d} acc={p['accuracy']:.0%} p(true)={pt:.3f}  -> {conf}")
     if a.json:
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(a.json).with_suffix(".tmp")

@@ -224,10 +224,15 @@ def _tabby(k: Coat, kind: str, stripe) -> None:
     elif kind == "classic":
         w = L.marble(s, nz, r.uniform(2.5, 4.0), 3.0, 0.35)
     elif kind == "spotted":
-        w = L.spots(s, r, r.uniform(0.04, 0.06), 0.42, stretch=1.6, nz=nz)
+        # a spotted tabby is a broken mackerel: dashes in stripe rows, rings on legs and tail (isolated round
+        # spots read as a dalmatian to the ImageNet classifier: 0 of 9 cat renders named cat, see RESULTS.md)
+        w = L.stripes(s, nz, r.uniform(9, 13), r.uniform(0.3, 0.42), 0.03, 0.09, broken=r.uniform(0.05, 0.2))
     else:  # rosetted (Bengal-like)
         w = L.spots(s, r, r.uniform(0.05, 0.07), 0.5, ring=True, stretch=1.3, nz=nz)
     w = np.maximum(w, L.dorsal(s, nz, 0.8, 0.1, rough=0.2) * 0.8)  # dorsal stripe
+    # agouti ground: the ticked hairs between the stripes are darker than the pale belly (a near-white silver
+    # ground with black stripes reads as a dalmatian)
+    k.shade(1 - L.underside(s, nz, -0.4, 0.3), 0.78)
     k.paint(f"{kind}_tabby", stripe, w * (1 - 0.7 * L.underside(s, nz, -0.4, 0.2)), name="stripe")
     k.shade(L.underside(s, nz, -0.3, 0.25), 1.2)
     k.tick = 0.35
@@ -248,16 +253,17 @@ def cat(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
         k = Coat(s, nz, rng, f"solid_{color}", color, "copper", "grey" if color == "blue" else "pink")
         k.streak = 0.05
         return k
-    options = {"tabby": 0.45, "tortoiseshell": 0.12, "calico": 0.1, "black": 0.1, "white": 0.06,
-               "tuxedo": 0.1, "grey": 0.07}
+    # the table's "tabby" entry (ImageNet's tabby cat) aliases domestic_shorthair: tabbies dominate
+    options = {"tabby": 0.65, "tortoiseshell": 0.07, "calico": 0.06, "black": 0.07, "white": 0.04,
+               "tuxedo": 0.07, "grey": 0.04}
     if breed == "persian":
         options = {"white": 0.3, "cream": 0.15, "grey": 0.2, "calico": 0.15, "tabby": 0.2}
     if breed == "maine_coon":
         options = {"tabby": 0.7, "black": 0.1, "tortoiseshell": 0.1, "white_tabby": 0.1}
     color = _pick(rng, options)
     if color in ("tabby", "white_tabby"):
-        kind = _pick(rng, {"mackerel": 0.45, "classic": 0.3, "spotted": 0.15, "rosetted": 0.1}) \
-            if breed == "domestic_shorthair" else _pick(rng, {"mackerel": 0.5, "classic": 0.5})
+        kind = _pick(rng, {"mackerel": 0.65, "classic": 0.15, "spotted": 0.15, "rosetted": 0.05}) \
+            if breed == "domestic_shorthair" else _pick(rng, {"mackerel": 0.8, "classic": 0.2})
         tone = _pick(rng, {"brown": 0.5, "silver": 0.2, "red": 0.3})
         base, stripe = {"brown": ("brown_tabby", (0.16, 0.12, 0.09)), "silver": ("silver", (0.12, 0.12, 0.12)),
                         "red": ((0.90, 0.62, 0.34), (0.70, 0.34, 0.12))}[tone]

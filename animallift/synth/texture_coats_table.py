@@ -42,6 +42,8 @@ def table_coat(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> 
     pattern = entry.coat.pattern
     # the first colour is the most common; others appear as varieties (solid) or as the second pigment
     first = cols[0] if rng.random() < 0.6 or pattern != "solid" else cols[int(rng.integers(len(cols)))]
+    if entry.species == "cat" and pattern in ("tabby", "spotted"):  # the listed grounds are varieties of the
+        first = non_white[int(rng.integers(len(non_white)))]     # one pattern (silver, bronze, brown tabby)
     second = cols[1] if len(cols) > 1 else (0.06, 0.05, 0.05)
     sp = entry.species
     k = Coat(s, nz, rng, f"table_{pattern}", first, _EYE.get(sp, "brown"), _NOSE.get(sp, "black"))
@@ -82,7 +84,7 @@ def table_coat(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> 
         if pattern == "piebald":
             k.paint("patches", non_white[0], L.patches(s, nz, 4.0, rng.uniform(0.3, 0.55), bias=0.3 * L.dorsal(s, nz, 0.0, 0.4)))
         elif sp == "cat":
-            k.col[:] = k.swatch("base", cols[0])
+            k.col[:] = k.swatch("base", first)
             _tabby(k, "spotted", (0.16, 0.12, 0.09))
         else:
             size = 0.012 if pattern == "ticked" else 0.03
@@ -90,7 +92,7 @@ def table_coat(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> 
             if pattern == "ticked":
                 k.paint("patches", non_white[-1], L.patches(s, nz, 4.0, 0.3) * 0.9)
     elif pattern == "tabby":
-        _tabby(k, "mackerel" if rng.random() < 0.6 else "classic", (0.16, 0.12, 0.09))
+        _tabby(k, "mackerel" if rng.random() < 0.85 else "classic", (0.16, 0.12, 0.09))
     elif pattern == "points":
         k.col[:] = k.swatch("base", cols[0])
         k.paint("points", cols[-1], L.colourpoints(s, nz), name="point")

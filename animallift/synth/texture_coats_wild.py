@@ -94,7 +94,8 @@ def wolf(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
 
 
 def bear(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
-    breed, k = _table_or(breed, ("polar_bear", "black_bear", "spectacled_bear", "grizzly_bear", "brown_bear"), s, nz, rng)
+    breed, k = _table_or(breed, ("polar_bear", "black_bear", "sloth_bear", "spectacled_bear", "grizzly_bear",
+                                 "brown_bear"), s, nz, rng)
     if k is not None:
         return k
     legs = L.socks(s, nz, 2.0, 0.3)
@@ -111,6 +112,14 @@ def bear(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:
         if rng.random() < 0.3:
             k.paint("chest_blaze", "cream", L.bib(s, nz, 0.5) * 0.8)
         k.tip_light = 0.12
+        return k
+    if breed == "sloth_bear":
+        # black with a small cream chest "V" and a pale, greyish muzzle; the table's bicolour painter (white
+        # belly, legs and face) made badgers and skunks of it for the ImageNet classifier (RESULTS.md)
+        k = Coat(s, nz, rng, "sloth_black", (0.13, 0.10, 0.08), "brown", "black")
+        k.paint("pale_muzzle", (0.50, 0.44, 0.38), L.muzzle_mask(s, nz, 0.4) * 0.7)
+        k.paint("chest_v", "cream", L.bib(s, nz, 0.3) * 0.6)
+        k.tip_light = 0.2
         return k
     if breed == "spectacled_bear":
         k = Coat(s, nz, rng, "spectacled", "black", "brown", "black")

@@ -113,3 +113,17 @@ def test_instance_vertices_and_errors(t):
         coat_texture(t, "dog", "pug", np.random.default_rng(0), 100)
     with pytest.raises(CoatError, match="unknown breed"):
         coat_texture(t, "dog", "poodle", np.random.default_rng(0), 64)
+
+
+def test_realism_coats_sloth_bear_dark_and_cat_grounds_vary(t):
+    """Issue 14 (measured on the ImageNet classifier, benchmarks/RESULTS.md): the sloth bear is a dark coat with
+    a small pale chest mark, not the table's bicolour (white belly and legs read as a badger or skunk), and the
+    table's spotted/tabby cats draw their ground from every listed variety, not always the first (silver)."""
+    mask = t.uv_mask(128)
+    sloth, info = coat_texture(t, "bear", "sloth_bear", np.random.default_rng(0), 128)
+    assert info["pattern"] == "sloth_black"
+    lum = sloth[mask].mean(axis=1)
+    assert np.median(lum) < 0.2 and (lum > 0.6).mean() < 0.05
+    grounds = {tuple(coat_texture(t, "cat", "egyptian_cat", np.random.default_rng(s), 32)[1]["palette"]["base"])
+               for s in range(12)}
+    assert len({round(g[2] / max(g[0], 1e-6), 1) for g in grounds}) >= 2  # silver and brown/bronze grounds
