@@ -52,11 +52,22 @@ class GeometryHead(nn.Module):
 
     def pooled(self, tokens: torch.Tensor) -> torch.Tensor:
         """tokens [B,L,D] -> the pooled feature [B,D] that the shape MLP and the species classifier read (the
-        prior-first head of model/prior_geometry.py reads it too)."""
+        prior-first head of model/prior_geometry.py reads it too).
+
+        At inference the result for the latest tokens tensor is kept: the geometry stage asks for the species,
+        the shape and the residual of one photo, and the token blocks then run once instead of three times (the
+        same tensor object, unmodified since: its version counter is checked)."""
+        # inference-mode tensors keep no version counter: those are pooled every time
+        caching = not self.training and not torch.is_grad_enabled() and not tokens.is_inference()
+        last = getattr(self, "_last_pooled", None)
+        if caching and last is not None and last[0] is tokens and last[1] == tokens._version:
+            return last[2]
         x = tokens
         for blk in self.blocks:
             x = blk(x)
-        return self.pool(self.norm(x))
+        h = self.pool(self.norm(x))
+        self._last_pooled = (tokens, tokens._version, h) if caching else None
+        return h
 
     def offsets_and_logits(self, tokens: torch.Tensor, species_probs: torch.Tensor | None = None
                            ) -> tuple[torch.Tensor, torch.Tensor | None]:

@@ -70,3 +70,30 @@ def test_scale_free_vertices_ignore_size():
     r = torch.from_numpy(ref)
     r = (r - (r.amin(0) + r.amax(0)) / 2) / (r.amax(0) - r.amin(0)).max()
     assert torch.allclose(v[0], r, atol=1e-4)
+
+
+def test_geometry_head_pools_a_photo_once_at_inference():
+    from animallift.model.geometry_head import GeometryHead
+
+    torch.manual_seed(0)
+    head = GeometryHead(dim=12, mean_vertices=torch.zeros(5, 3), blocks=1, heads=2, score_hidden=8, hidden=16,
+                        species=3)
+    runs = []
+    head.blocks[0].register_forward_hook(lambda *a: runs.append(1))
+    tokens = torch.randn(1, 4, 12)
+    head.eval()
+    with torch.inference_mode():
+        a = head.offsets_and_logits(tokens)
+        b = head.offsets_and_logits(tokens, torch.tensor([[1.0, 0.0, 0.0]]))
+        assert len(runs) == 1 and torch.equal(a[1], b[1])
+        head.pooled(tokens.clone())  # another tensor: pooled again
+        assert len(runs) == 2
+    t2 = torch.randn(1, 4, 12)
+    with torch.no_grad():
+        h = head.pooled(t2)
+        t2.mul_(2.0)  # changed in place: not the same input any more
+        assert not torch.equal(head.pooled(t2), h) and len(runs) == 4
+    head.train()
+    head.pooled(t2)
+    head.pooled(t2)  # training: never cached
+    assert len(runs) == 6
