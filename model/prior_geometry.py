@@ -96,14 +96,28 @@ def scale_free_vertices(coeffs: torch.Tensor, mean_vertices: torch.Tensor, dirs:
     return (v - (lo + hi) / 2) / (hi - lo).amax(dim=-1, keepdim=True)
 
 
-def load_prior_head(folder: str | Path) -> PriorGeometryHead:
-    """The head saved by ``pipeline train-prior`` (final/model.safetensors + config.json), in eval mode."""
+def load_prior_head(folder: str | Path, keys: int | None = None) -> PriorGeometryHead:
+    """The head saved by ``pipeline train-prior`` (final/model.safetensors + config.json), in eval mode;
+    ``keys``: the template's shape-coefficient count it must predict. InputError (one line) otherwise."""
     import json
 
+    from safetensors import SafetensorError
     from safetensors.torch import load_file
 
+    from animallift.errors import InputError
+
     folder = Path(folder)
-    cfg = PriorGeometryConfig(**json.loads((folder / "config.json").read_text()))
-    head = PriorGeometryHead(cfg)
-    head.load_state_dict(load_file(str(folder / "model.safetensors")))
+    fix = "give the final/ folder of a `pipeline train-prior` run"
+    if not (folder / "config.json").is_file() or not (folder / "model.safetensors").is_file():
+        raise InputError(f"prior head '{folder}' has no config.json + model.safetensors; {fix}")
+    try:
+        cfg = PriorGeometryConfig(**json.loads((folder / "config.json").read_text()))
+        head = PriorGeometryHead(cfg)
+        head.load_state_dict(load_file(str(folder / "model.safetensors")))
+    except (SafetensorError, ValueError, TypeError, KeyError, RuntimeError, OSError) as exc:
+        why = str(exc).splitlines()[0][:160] if str(exc) else type(exc).__name__
+        raise InputError(f"prior head '{folder}' cannot be loaded ({why}); {fix}") from None
+    if keys is not None and cfg.keys != keys:
+        raise InputError(f"prior head '{folder}' predicts {cfg.keys} shape coefficients but the template has "
+                         f"{keys}; retrain it with `pipeline train-prior`")
     return head.eval()

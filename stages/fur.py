@@ -15,7 +15,7 @@ import numpy as np
 from animallift.engine.contract import out
 from animallift.engine.params import param
 from animallift.engine.stage import declare
-from animallift.fur.groom_prior import apply_length_prior, breed_length_map
+from animallift.fur.groom_prior import apply_length_prior, breed_length_map, prior_breeds
 from animallift.recognize.recognition import Recognition
 from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
                                       package_weight_files)
@@ -39,21 +39,13 @@ def fur(p: FurParams, *, encode, recognize, geometry) -> dict[str, np.ndarray]:
     with torch.inference_mode():
         offsets, density = model.predict_fur(encoder_output(encode), seed=p.seed)
     offsets = offsets[0].numpy().astype(np.float32)
-    weight = p.groom_prior * Recognition.from_arrays(recognize).confidence
+    rec = Recognition.from_arrays(recognize)
+    weight = p.groom_prior * rec.confidence
     if weight > 0:
-        breeds = top_breeds(Recognition.from_arrays(recognize), p.prior_breeds)
-        prior = breed_length_map(template, geometry["vertices"], breeds, offsets.shape[0], p.seed)
+        prior = breed_length_map(template, geometry["vertices"], prior_breeds(rec, p.prior_breeds),
+                                 offsets.shape[0], p.seed)
         offsets = apply_length_prior(offsets, prior, weight)
     return {"offsets": offsets, "density": density[0].numpy().astype(np.float32)}
-
-
-def top_breeds(rec, k: int) -> list[tuple[str, str, float]]:
-    """[(species, breed id, probability)] of the recognizer's k likeliest breeds."""
-    from animallift.canon.breeds import load_breeds
-
-    table, probs = load_breeds(), np.asarray(rec.breed_probs, np.float64)
-    top = [i for i in np.argsort(-probs, kind="stable")[:k] if probs[i] > 0]
-    return [(table[i].species, table[i].id, float(probs[i])) for i in top] or [(rec.species, rec.species, 1.0)]
 
 
 DECLARATION = declare(stage="fur", implementation="model_fur", version="2",

@@ -46,38 +46,6 @@ class GeometryParams(ModelParams):
                                 "shape_prior learned", file=True)
 
 
-_PRIOR_HEADS: dict[str, object] = {}
-
-
-def _prior_head(folder: str):
-    """The prior-first head of ``folder``, loaded once per process per content digest."""
-    from animallift.engine.keys import tree_digest
-    from animallift.errors import InputError
-
-    if not folder:
-        raise InputError("geometry.shape_prior learned needs geometry.prior_head (a `pipeline train-prior` "
-                         "RUN/final folder); set it in pipeline.yaml or choose another shape_prior")
-    key = tree_digest(folder)
-    if key not in _PRIOR_HEADS:
-        from animallift.model.prior_geometry import load_prior_head
-
-        _PRIOR_HEADS.clear()
-        _PRIOR_HEADS[key] = load_prior_head(folder)
-    return _PRIOR_HEADS[key]
-
-
-_FITS: dict[int, object] = {}
-
-
-def _coefficient_fit(template):
-    from animallift.recognize.shape_prior import CoefficientFit
-
-    if id(template) not in _FITS:
-        _FITS.clear()
-        _FITS[id(template)] = CoefficientFit(template)
-    return _FITS[id(template)]
-
-
 def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
     """-> vertices float32 [N,3], joints float32 [35,3]: canonical frame (zero pose), metres; with a species
     prior in the model (config geometry.species) also head_species_probs float32 [6] (canon.morphology.SPECIES
@@ -99,14 +67,11 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
         return model.predict_geometry(enc, zero)[0].numpy() - model.geometry.mean_vertices.numpy()
 
     if p.shape_prior == "learned":
-        from animallift.recognize.shape_prior import prior_inputs
+        from animallift.recognize.shape_prior import learned_shape
 
-        x = prior_inputs(model, _coefficient_fit(template), enc, rec, p.breed_top_k)
-        with torch.inference_mode():
-            coeffs, gate = _prior_head(p.prior_head)({k: torch.from_numpy(v) for k, v in x.items()})
-        v = template.shape(coeffs[0].numpy().astype(np.float64))[0]
-        return {"vertices": v, "joints": template.regress_joints(v), "head_species_probs": x["head_probs"][0],
-                "prior_gate": gate[0].numpy().astype(np.float32)}
+        v, gate, head_probs = learned_shape(model, template, enc, rec, p.breed_top_k, p.prior_head)
+        return {"vertices": v, "joints": template.regress_joints(v), "head_species_probs": head_probs,
+                "prior_gate": gate}
     with torch.inference_mode():
         head = model.predict_species(enc)
         head_probs = None if head is None else {s: float(v[0]) for s, v in head.items()}

@@ -30,9 +30,7 @@ def recipe_breeds(rec, head_species_probs: np.ndarray | None, k: int, fused: boo
         species = max(SPECIES, key=lambda s: mix[s])  # first of equals in SPECIES order, as argmax
     table = load_breeds()
     if species == rec.species:
-        probs = np.asarray(rec.breed_probs)
-        ids = [table[i].id for i in np.argsort(-probs, kind="stable") if probs[i] > 0]
-        return species, tuple(ids[:k])
+        return species, tuple(table[i].id for i in rec.likeliest_breeds(k))
     ids: list[str] = []
     for cls in np.asarray(rec.top5).reshape(-1):  # likeliest ImageNet class first
         ids += [b.id for b in table if b.species == species and int(cls) in b.imagenet and b.id not in ids]

@@ -47,9 +47,9 @@ def _check_one(where: str, spec: Out, value: Any, sizes: dict[str, int]) -> None
     arr = np.asarray(value)
     if str(arr.dtype) != spec.dtype:
         raise StageOutputError(f"{where} is {arr.dtype}, declared {spec.describe()}")
-    dims = spec.shape
-    fixed = dims[:-1] if dims and dims[-1] is Ellipsis else dims
-    if (len(arr.shape) != len(fixed)) if len(fixed) == len(dims) else len(arr.shape) < len(fixed):
+    open_ended = bool(spec.shape) and spec.shape[-1] is Ellipsis
+    fixed = spec.shape[:-1] if open_ended else spec.shape
+    if len(arr.shape) < len(fixed) or (not open_ended and len(arr.shape) != len(fixed)):
         raise StageOutputError(f"{where} has shape {list(arr.shape)}, declared {spec.describe()}")
     for got, want in zip(arr.shape, fixed):
         if isinstance(want, int) and got != want:
@@ -80,9 +80,3 @@ def check_outputs(implementation: str, outputs: dict[str, Out] | Out | None, val
             raise StageOutputError(f"{implementation} did not return its declared output {name!r}")
         _check_one(f"{implementation}'s {name!r}", spec, value[name], sizes)
 
-
-def describe_outputs(outputs: dict[str, Out] | Out | None) -> dict[str, str] | str | None:
-    """Human-readable contract (``pipeline explain``, docs)."""
-    if outputs is None or isinstance(outputs, Out):
-        return None if outputs is None else outputs.describe()
-    return {k: v.describe() + (" (optional)" if v.optional else "") for k, v in outputs.items()}

@@ -14,6 +14,16 @@ from __future__ import annotations
 import numpy as np
 
 
+def prior_breeds(rec, k: int) -> list[tuple[str, str, float]]:
+    """[(species, breed id, probability)] of a Recognition's k likeliest breeds (its species' generic coat when
+    it has none)."""
+    from animallift.canon.breeds import load_breeds
+
+    table = load_breeds()
+    return ([(table[i].species, table[i].id, float(rec.breed_probs[i])) for i in rec.likeliest_breeds(k)]
+            or [(rec.species, rec.species, 1.0)])
+
+
 def breed_length_map(template, vertices: np.ndarray, breeds: list[tuple[str, str, float]], res: int,
                      seed: int = 0) -> np.ndarray:
     """float32 [res,res]: expected strand arc length (m) per fur cell, mixed over ``breeds`` = [(species, breed

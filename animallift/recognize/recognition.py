@@ -72,13 +72,18 @@ class Recognition:
             return None
         return LOW_MASS_WARNING.format(mass=self.animal_mass, species=self.species)
 
+    def likeliest_breeds(self, k: int | None = None) -> np.ndarray:
+        """int64 indices into canon.breeds.load_breeds() of the k most likely breeds with a probability above
+        0 (all of them when k is None), most likely first (ties in table order)."""
+        order = np.argsort(-np.asarray(self.breed_probs), kind="stable")[:k]
+        return order[np.asarray(self.breed_probs)[order] > 0]
+
     def top_breeds(self, k: int = 3) -> list[tuple[str, float]]:
-        """The k most likely breed-table entries (id, probability), most likely first."""
+        """The k most likely breed-table entries (id, probability rounded for reports), most likely first."""
         from animallift.canon.breeds import load_breeds
 
         table = load_breeds()
-        order = np.argsort(-self.breed_probs, kind="stable")[:k]
-        return [(table[i].id, round(float(self.breed_probs[i]), 4)) for i in order if self.breed_probs[i] > 0]
+        return [(table[i].id, round(float(self.breed_probs[i]), 4)) for i in self.likeliest_breeds(k)]
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         return {"species_probs": self.species_probs.astype(np.float32),

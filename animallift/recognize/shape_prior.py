@@ -19,8 +19,7 @@ def breed_coeffs(rec: Recognition, k: int) -> np.ndarray:
     from animallift.canon.breeds import load_breeds
 
     probs = np.asarray(rec.breed_probs, np.float64)
-    top = np.argsort(-probs, kind="stable")[:k]
-    top = top[probs[top] > 0]
+    top = rec.likeliest_breeds(k)
     table = load_breeds()
     return np.tensordot(probs[top] / probs[top].sum(), np.stack([table[i].coeffs() for i in top]), axes=1)
 
@@ -28,6 +27,17 @@ def breed_coeffs(rec: Recognition, k: int) -> np.ndarray:
 def breed_shape(template, rec: Recognition, k: int) -> np.ndarray:
     """float64 [N,3]: the template shaped by ``rec``'s k most likely breeds (coefficients mixed)."""
     return template.shape(breed_coeffs(rec, k))[0].astype(np.float64)
+
+
+def coefficient_fit(template) -> "CoefficientFit":
+    """The CoefficientFit of ``template``, built once per process (a pseudo-inverse of the shape basis, 0.1 s)."""
+    if _FIT_CACHE.get("template") is not template:
+        _FIT_CACHE.update(template=template, fit=CoefficientFit(template))
+    return _FIT_CACHE["fit"]
+
+
+_FIT_CACHE: dict = {}
+_HEAD_CACHE: dict = {}
 
 
 class CoefficientFit:
@@ -91,3 +101,26 @@ def prior_inputs(model, fit: CoefficientFit, enc, rec: Recognition, k: int) -> d
            "rec_probs": rec.species_probs, "confidence": [rec.confidence], "animal_mass": [rec.animal_mass],
            "breed_coeffs": breed_coeffs(rec, k)}
     return {name: np.asarray(row[name], np.float32).reshape(1, -1) for name in PRIOR_INPUTS}
+
+
+def learned_shape(model, template, enc, rec: Recognition, k: int, head_folder: str
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(vertices float32 [N,3], gate float32 [1], head species probabilities float32 [6]) of the prior-first
+    head saved in ``head_folder`` (``pipeline train-prior`` RUN/final; loaded once per process per content)."""
+    import torch
+
+    from animallift.engine.keys import tree_digest
+    from animallift.errors import InputError
+    from animallift.model.prior_geometry import load_prior_head
+
+    if not head_folder:
+        raise InputError("geometry.shape_prior learned needs geometry.prior_head (a `pipeline train-prior` "
+                         "RUN/final folder); set it in pipeline.yaml or choose another shape_prior")
+    key = tree_digest(head_folder)
+    if _HEAD_CACHE.get("key") != key:
+        _HEAD_CACHE.update(key=key, head=load_prior_head(head_folder, keys=len(template.shape_key_names)))
+    x = prior_inputs(model, coefficient_fit(template), enc, rec, k)
+    with torch.inference_mode():
+        coeffs, gate = _HEAD_CACHE["head"]({name: torch.from_numpy(v) for name, v in x.items()})
+    v = template.shape(coeffs[0].numpy().astype(np.float64))[0]
+    return v, gate[0].numpy().astype(np.float32), x["head_probs"][0]

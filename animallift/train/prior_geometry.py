@@ -67,11 +67,18 @@ class PriorTrainOptions:
 
 
 def _pipeline_digest(pipeline: Path | None) -> str:
-    from animallift.engine.keys import sha256_bytes
+    """What the features depend on: the three stages' params, their code (with its imports, as a stage cache key
+    counts it; shape_prior owns prior_inputs) and the network's weights."""
+    from animallift.engine.keys import code_digest, sha256_bytes
     from animallift.engine.spec import load_spec
+    from animallift.stages._model import model_id
 
     spec = load_spec(pipeline)
-    parts = {n: repr(spec.stages[n].params) for n in ("recognize", "encode", "geometry") if n in spec.stages}
+    names = [n for n in ("recognize", "encode", "geometry") if n in spec.stages]
+    parts = {n: repr(spec.stages[n].params) for n in names}
+    parts["code"] = code_digest(("animallift.recognize.shape_prior",),
+                                tuple(spec.stages[n].decl.fn.__module__ for n in names))[0]
+    parts["model"] = model_id(spec.stages["geometry"].params).tobytes().hex()
     return sha256_bytes(json.dumps(parts, sort_keys=True).encode())[:16]
 
 
@@ -92,7 +99,7 @@ def extract_features(data: Path, split: str, path: Path, pipeline: Path | None =
     from animallift.evaluate.data import EvalDataset
     from animallift.evaluate.pipeline_predictor import PipelinePredictor
     from animallift.recognize.recognition import Recognition
-    from animallift.recognize.shape_prior import CoefficientFit, prior_inputs
+    from animallift.recognize.shape_prior import coefficient_fit, prior_inputs
     from animallift.stages._model import encoder_output, load_model
     from animallift.train.dataset import check_template_digest
 
@@ -115,7 +122,7 @@ def extract_features(data: Path, split: str, path: Path, pipeline: Path | None =
     predictor = PipelinePredictor(pipeline, outputs=("recognize", "encode"))
     geo = predictor.spec.stages["geometry"].params
     model, template = load_model(geo)
-    fit = CoefficientFit(template)
+    fit = coefficient_fit(template)
     todo = [sid for sid in ids if sid not in rows]
     t0 = time.time()
 

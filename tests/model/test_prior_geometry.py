@@ -52,6 +52,22 @@ def test_head_learns_to_ignore_a_wrong_prior_and_round_trips(tmp_path):
     assert torch.equal(again(x)[0], head(x)[0])
 
 
+def test_a_bad_head_folder_is_one_clear_error(tmp_path):
+    from animallift.errors import InputError
+    from animallift.train.prior_geometry import save_prior_head
+
+    with pytest.raises(InputError, match="no config.json"):
+        load_prior_head(tmp_path / "missing")
+    head = PriorGeometryHead(PriorGeometryConfig(feature_dim=D, keys=K))
+    save_prior_head(head, tmp_path / "ok")
+    with pytest.raises(InputError, match="predicts 5 shape coefficients but the template has 29"):
+        load_prior_head(tmp_path / "ok", keys=29)
+    (tmp_path / "ok" / "model.safetensors").write_bytes(b"not a safetensors file")
+    with pytest.raises(InputError, match="cannot be loaded") as err:
+        load_prior_head(tmp_path / "ok")
+    assert "\n" not in str(err.value)
+
+
 def test_scale_free_vertices_ignore_size():
     from animallift.canon.template import load_template
 

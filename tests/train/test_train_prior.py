@@ -36,11 +36,8 @@ def test_train_prior_end_to_end_and_the_stage_uses_the_head(tmp_path, tiny, monk
     monkeypatch.undo()
 
     from animallift.evaluate.pipeline_predictor import PipelinePredictor
-    from animallift.imaging import write_png
 
-    img = tmp_path / "photo.png"
-    write_png(img, np.asarray(__import__("animallift.train._io", fromlist=["x"]).read_image_u8(
-        next((tiny / "samples").glob("*/image.png")), 3)))
+    img = next((tiny / "samples").glob("*/image.png"))
     learned = PipelinePredictor(overrides=("geometry.shape_prior=learned", f"geometry.prior_head={run / 'final'}"),
                                 outputs=("geometry",)).run_stages(img)["geometry"]
     assert learned["vertices"].shape == (len(learned["vertices"]), 3) and learned["prior_gate"].shape == (1,)
@@ -77,3 +74,21 @@ def test_prior_replacement_gives_sure_readings(template):
     assert (out["rec_probs"][wrong].argmax(1) != batch["species"][wrong]).all()
     assert (out["breed_coeffs"][:, 5] == 0).all()  # a key the data never varies keeps the reading's value
     assert (batch["confidence"] == 0.1).all()  # the input batch is not modified
+
+
+def test_feature_cache_key_follows_the_network(tmp_path):
+    import yaml
+
+    from animallift.train.prior_geometry import _pipeline_digest
+    from tests.reliability.reliability_support import tiny_pipeline_data
+
+    keys = []
+    for seed in (0, 0, 1):
+        data = tiny_pipeline_data()
+        for st in data["stages"].values():
+            if "init_seed" in st["params"]:
+                st["params"]["init_seed"] = seed
+        path = tmp_path / f"pipe{seed}.yaml"
+        path.write_text(yaml.safe_dump(data, sort_keys=False))
+        keys.append(_pipeline_digest(path))
+    assert keys[0] == keys[1] != keys[2]
