@@ -67,6 +67,13 @@ class CageParams:
     """Paw breadth and length."""
     plantigrade: float = 0.0
     """Heels towards the ground and long feet (bears); 0 = digitigrade (dogs, cats)."""
+    # --- head keys (issue 14, fourth pass); 0 leaves the mean cage exactly where it was
+    stop: float = 0.0
+    """A step between brow and muzzle: the brow above the eyes rises and the muzzle's top line drops."""
+    muzzle_taper: float = 0.0
+    """The muzzle narrows and shallows towards the nose (a wedge, not a box of uniform depth); negative: blunter."""
+    ear_width: float = 0.0
+    """Broader ears (base and tip) without longer ones: a bear's or lion's round ears."""
 
 
 @dataclass
@@ -144,6 +151,7 @@ _EAR = np.array([
     [0.078, 0.012, 0.011, 0.020],
     [0.110, 0.016, 0.007, 0.013],
 ])
+_EAR_WIDTH = np.array([0.25, 0.45, 0.60])  # ear_width: relative breadth per ear ring (base → tip)
 _EAR_LEAN_PER_FOREHEAD = 0.22  # radians of forward ear lean per unit of the forehead key (0 at the mean)
 _EAR_ATTACH = (11, 4)     # between skull rings 11 and 12, angular face 4 (120°–150°, upper left)
 # Tail: rings (dx back from the rump cap centre, dz, half-size); almost horizontal with a slight droop (SMAL).
@@ -219,6 +227,7 @@ def _body_rings(p: CageParams) -> np.ndarray:
     skull = body[12, :2].copy()
     body[13:, :2] = skull + (body[13:, :2] - skull) * p.muzzle_length ** np.array([[0.5], [1.0], [1.0], [1.0]])
     body[14:, 2:] *= p.muzzle_width
+    _head_profile(body, p)
     # head carriage: rotate neck + head about the withers (in the sagittal plane)
     pivot = body[7, :2].copy()
     c, s = np.cos(p.neck_raise), np.sin(p.neck_raise)
@@ -239,6 +248,29 @@ def _body_rings(p: CageParams) -> np.ndarray:
     for r in _MUZZLE_RINGS:
         rings[r, [2, 10]] = centres[r] + 0.8 * (rings[r, [2, 10]] - centres[r])
     return rings
+
+
+# head profile keys per ring 13 (stop / eyes) … 16 (nose), in units of skull ring 12's dorsal half-height (0.082 m
+# at the mean; it follows head_size and forehead): the top line drops and the bottom line rises by these amounts,
+# the width shrinks by a fraction
+_STOP_TOP = np.array([-0.10, 0.16, 0.20, 0.22])  # brow rises (negative drop), muzzle top drops behind it
+_TAPER_TOP = np.array([0.0, 0.02, 0.10, 0.20])
+_TAPER_BOTTOM = np.array([0.0, 0.0, 0.06, 0.14])
+_TAPER_WIDTH = np.array([0.0, 0.0, 0.12, 0.26])
+
+
+def _head_profile(body: np.ndarray, p: CageParams) -> None:
+    """Apply ``stop`` and ``muzzle_taper`` to rings 13-16 of ``body`` (columns x, z, w, h_up, h_down) in place."""
+    if p.stop == 0.0 and p.muzzle_taper == 0.0:
+        return  # the mean (and any shape without these keys) stays byte-identical
+    unit = body[12, 3]  # skull height: the profile scales with the head
+    top = unit * (p.stop * _STOP_TOP + p.muzzle_taper * _TAPER_TOP)  # drop of the top line
+    bottom = unit * p.muzzle_taper * _TAPER_BOTTOM  # rise of the bottom line
+    # new top = z + h_up - top, new bottom = z - h_down + bottom: move the centre and shrink both halves
+    body[13:17, 1] += 0.5 * (bottom - top)
+    body[13:17, 3] -= 0.5 * (top + bottom)
+    body[13:17, 4] -= 0.5 * (top + bottom)
+    body[13:17, 2] *= 1.0 - p.muzzle_taper * _TAPER_WIDTH
 
 
 class _Builder:
@@ -440,9 +472,10 @@ def build_cage(params: CageParams | None = None) -> Cage:
                     rot, a0 = lean @ rot, lean @ a0
                 c = fc + rot @ rel
                 a1 = rot @ np.array([0, 1.0, 0])
+                width = 1.0 + p.ear_width * _EAR_WIDTH[k]
                 pts.append(_ring_around(c, V[q], fc, (a0, a1),
                                         (ax * p.ear_size * p.head_size * max(taper, 0.2),
-                                         ay * p.ear_size * p.head_size * max(taper, 0.15))))
+                                         ay * p.ear_size * p.head_size * max(taper, 0.15) * width)))
         cap_region = ("sole_" if kind == "leg" else "ear_tip_") + name
         region = ("leg_" if kind == "leg" else "ear_") + name
         return np.stack(_extrude_tube(bld, q, pts, region, cap_region, region))

@@ -30,7 +30,9 @@ _K = {n: i for i, n in enumerate(SHAPE_KEY_NAMES)}
 # keys no table figure measures: head carriage, neck, belly line (sculpted by eye per species). Second pass of
 # issue 14: thicker, less tapered legs (the renders' legs read as thin stilts), a domed bear forehead, a broader
 # and deeper lion/bear/wolf muzzle (muzzle_width scales the muzzle rings' width and height together); dogs
-# unchanged (most of the table's fits are dogs')
+# unchanged (most of the table's fits are dogs'). Fourth pass (head keys, chosen on fixed renders by the ImageNet
+# classifier's p(true species)): a bear's muzzle tapers to its nose behind a stop and its ears are broad; a cat's
+# small muzzle tapers below a raised brow. Foxes, wolves and lions did not respond to the head keys (left at 0).
 _SPECIES_BASE: dict[str, dict[str, float]] = {
     # Labrador-like: head carried high on a thick neck, broad deep chest, an otter tail
     "dog": {"neck_raise": 0.6, "neck_thickness": 0.3, "chest_width": 0.3, "chest_depth": 0.4, "tail_thickness": 0.4,
@@ -39,7 +41,7 @@ _SPECIES_BASE: dict[str, dict[str, float]] = {
     # waist, strong haunches, short sturdy legs with small round paws
     "cat": {"neck_raise": 0.3, "neck_length": -0.9, "neck_thickness": 0.9, "chest_depth": -0.2, "belly_depth": 0.2,
             "limb_thickness": 1.4, "forehead": 1.6, "leg_taper": 0.2, "waist": 0.5,
-            "haunch_mass": 1.2, "shoulder_mass": 0.3, "paw_size": -0.3},
+            "haunch_mass": 1.2, "shoulder_mass": 0.3, "paw_size": -0.3, "stop": 1.5, "muzzle_taper": 0.5},
     "fox": {"neck_raise": -0.3, "neck_length": -0.6, "chest_depth": -0.3, "limb_thickness": -0.4, "leg_taper": 0.5,
             "waist": 0.4, "paw_size": -0.4, "forehead": 0.2},
     # wolf: head low in line with the back, narrow keel chest, long legs, a ruff, big paws
@@ -48,14 +50,15 @@ _SPECIES_BASE: dict[str, dict[str, float]] = {
     # bear: plantigrade feet, big paws, a shoulder hump, columnar legs, a round domed head
     "bear": {"neck_raise": -1.3, "neck_length": -1.2, "neck_thickness": 1.6, "belly_depth": 0.8, "limb_thickness": 0.6,
              "plantigrade": 1.0, "paw_size": 1.6, "shoulder_mass": 1.6, "haunch_mass": 0.8, "leg_taper": -0.2,
-             "forehead": 1.0},
+             "forehead": 1.0, "stop": 1.5, "muzzle_taper": 1.5, "ear_width": 2.0},
     # lion: big head carried level with the back, heavy forehand, tucked waist
     "lion": {"neck_raise": 0.3, "neck_length": -0.6, "neck_thickness": 0.9, "chest_depth": 0.5, "chest_width": 0.3,
              "belly_depth": -0.3, "limb_thickness": 0.5, "shoulder_mass": 1.0, "haunch_mass": 0.6, "waist": 0.7,
              "leg_taper": 0.2, "paw_size": 1.0, "forehead": 1.3},
 }
-# muzzle breadth by species on top of the cephalic-index term (a lion's broad blunt muzzle, a cat's small one)
-_MUZZLE_WIDTH_BASE = {"dog": 0.2, "cat": -0.6, "fox": 0.0, "wolf": 0.2, "bear": 0.5, "lion": 1.4}
+# muzzle breadth by species on top of the cephalic-index term (a lion's broad blunt muzzle, a cat's small one, a
+# fox's narrow one)
+_MUZZLE_WIDTH_BASE = {"dog": 0.2, "cat": -1.2, "fox": -0.3, "wolf": 0.2, "bear": 0.5, "lion": 1.4}
 # manes and ruffs by table id (males of the maned lions; the mane's fur length comes from the groom)
 _MANE = {"lion": 2.2, "white_lion": 2.2, "asiatic_lion": 1.3}
 _COAT_MANE = {"long": 0.35, "medium": 0.1}  # long-coated breeds carry a ruff

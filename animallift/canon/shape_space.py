@@ -43,6 +43,10 @@ KEY_UNITS: dict[str, tuple[float, tuple[str, ...]]] = {
     "leg_taper": (1.0, ("leg", "sole")),
     "paw_size": (0.3, ("leg", "sole")),
     "plantigrade": (1.0, ("leg", "sole")),
+    # head keys (issue 14, fourth pass)
+    "stop": (1.0, ("head", "muzzle", "nose", "ear")),  # the raised brow tilts the skull ring the ears sit on
+    "muzzle_taper": (1.0, ("head", "muzzle", "nose")),
+    "ear_width": (1.0, ("ear",)),
 }
 SHAPE_KEY_NAMES: tuple[str, ...] = tuple(KEY_UNITS) + ("size",)
 

@@ -56,3 +56,45 @@ def test_species_anatomy_reads_in_the_shape(template):
     # the cephalic index now follows the table (skull_width key): cat broad-headed, fox narrow
     cat, fox = (measure(template, *template.shape(preset(s))) for s in ("cat", "fox"))
     assert cat.skull_width > 0.8 and fox.skull_width < 0.55
+
+
+# issue 14, fourth pass: head keys (also zero at the mean)
+HEAD_KEYS = ("stop", "muzzle_taper", "ear_width")
+
+
+def _ring_profile(cage, r):
+    """(top z, bottom z, half-width) of body ring r of a cage (vertex 6 dorsal, 0 ventral, 3 left)."""
+    ring = cage.vertices[cage.landmarks["body_rings"][r]]
+    return ring[6, 2], ring[0, 2], ring[3, 1] - ring[:, 1].mean()
+
+
+def test_head_keys_default_to_the_mean_and_shape_the_head():
+    assert set(HEAD_KEYS) <= set(SHAPE_KEY_NAMES) and SHAPE_KEY_NAMES[-1] == "size"
+    mean = build_cage()
+    for key in HEAD_KEYS:
+        moved = build_cage(replace(CageParams(), **{key: 1.0}))
+        assert np.array_equal(moved.quads, mean.quads)
+        assert np.abs(moved.vertices - mean.vertices).max() > 0.004, key
+    # stop: the brow (ring 13) rises while the muzzle's top line (rings 14-16) drops
+    stop = build_cage(replace(CageParams(), stop=1.0))
+    assert _ring_profile(stop, 13)[0] > _ring_profile(mean, 13)[0] + 0.003
+    assert all(_ring_profile(stop, r)[0] < _ring_profile(mean, r)[0] - 0.008 for r in (14, 15, 16))
+    # muzzle_taper: the nose ring gets narrower and shallower, the ring behind the stop keeps its size
+    taper = build_cage(replace(CageParams(), muzzle_taper=1.0))
+    (t0, b0, w0), (t1, b1, w1) = _ring_profile(mean, 16), _ring_profile(taper, 16)
+    assert w1 < 0.8 * w0 and (t1 - b1) < 0.8 * (t0 - b0)
+    assert np.allclose(_ring_profile(taper, 13), _ring_profile(mean, 13), atol=1e-3)  # only its frame tilts
+    # ear_width: broader ears of the same length
+    ear = build_cage(replace(CageParams(), ear_width=1.0))
+    e0, e1 = (c.vertices[c.landmarks["ear_l"]] for c in (mean, ear))
+    assert np.ptp(e1[-1], axis=0).max() > 1.3 * np.ptp(e0[-1], axis=0).max()
+    assert abs(e1[-1].mean(axis=0)[2] - e0[-1].mean(axis=0)[2]) < 1e-9
+
+
+def test_bears_and_cats_use_the_head_keys():
+    from animallift.canon.morphology import preset
+
+    def key(sp, k):
+        return float(preset(sp)[SHAPE_KEY_NAMES.index(k)])
+    assert key("bear", "muzzle_taper") > 1.0 and key("bear", "ear_width") > 1.0 and key("cat", "stop") > 1.0
+    assert all(key(sp, k) == 0.0 for sp in ("dog", "fox", "wolf", "lion") for k in HEAD_KEYS)

@@ -117,7 +117,7 @@ def test_representative_breeds_have_the_tables_morphology(template):
     ids = {b.id for b in load_breeds()}
     assert set(REPRESENTATIVE) <= ids and {get_breed(i).species for i in REPRESENTATIVE} == set(M.SPECIES)
     errors = np.array([_fit_errors(template, get_breed(i))[0] for i in REPRESENTATIVE])
-    # figures within 10 % among these 23 (measured: 23, 22, 20, 16, 20, 21, 16)
+    # figures within 10 % among these 23 (measured: 23, 22, 19, 18, 20, 21, 15)
     within = (errors < 0.10).sum(axis=0)
     assert (within >= np.array([23, 21, 19, 15, 18, 20, 15])).all(), within
 
@@ -130,7 +130,7 @@ def test_mapped_shapes_have_the_tables_morphology(template):
     med = np.median(errors, axis=0)
     # ear length has the widest gap: the ear tube starts at a skull face, so short ears stay ≈ 0.3 head lengths
     assert (med < np.array([0.02, 0.03, 0.03, 0.03, 0.10, 0.02, 0.05])).all(), np.round(med, 3)
-    # figures within 10 % of the table, of 147 entries (measured: 146, 145, 138, 130, 134, 143, 131): the rest
+    # figures within 10 % of the table, of 147 entries (measured: 146, 145, 137, 133, 134, 143, 130): the rest
     # are out of reach of the shape keys (head_size, ear_size, muzzle_length, skull_length at their limits)
     within = (np.array(errors) < 0.10).sum(axis=0)
     assert (within >= np.array([144, 142, 135, 127, 130, 140, 127])).all(), within
