@@ -41,3 +41,14 @@ def crop_square(rgb: np.ndarray, box, size: int, fill: float = BACKGROUND) -> np
     t = torch.from_numpy(canvas).permute(2, 0, 1)[None]
     t = F.interpolate(t, size=(size, size), mode="bilinear", antialias=True, align_corners=False)
     return t[0].clamp(0, 1).numpy().astype(np.float32)
+
+
+def model_input(rgb: np.ndarray, animal_box, fill: float, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """The encoder's input for a photo or a render: (float32 [3,size,size], int64 square box) — the square
+    around ``animal_box`` (x0, y0, x1, y1) in which the animal's longer side fills ``fill`` of the side, as in
+    the training renders (the encode stage and texture training share it)."""
+    from animallift.recognize.recognition import square_box
+
+    box = square_box(animal_box, margin=(1.0 / fill - 1.0) / 2.0)
+    return crop_square(rgb, box, size), box
+

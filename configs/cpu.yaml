@@ -46,6 +46,9 @@ flow:
   cfg_dropout: 0.10
   cfg_scale: 3.0
   steps: 50
+  context: final            # colour token + the 8 x 8 final tokens: 577 -> 65 keys (a flow step ~1.6x cheaper)
+  descriptor: true         # conditioned on the photo's coat descriptor through adaptive group norm (issue 11);
+                           # trained by `pipeline train-texture` on cached features (MODEL.md)
 loss:
   fur_density_weight: 0.1  # density L1 is in child strands (~16 per guide): keep it on the offsets' scale
   lambda_shape: 0.3        # proportions term (scale-free vertex L1): size is barely visible in a photo

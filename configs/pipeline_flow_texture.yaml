@@ -38,7 +38,7 @@ stages:
   # The paper's learned texture: the conditional flow samples a latent, the AE decodes it to the UV image.
   texture_flow:
     implementation: model_texture_flow
-    inputs: [encode]
+    inputs: [encode, image, recognize]   # image + recognize: the coat descriptor under the animal mask
     params: {<<: *model, steps: 8, sampler: euler, cfg_scale: 3.0, seed: 0}   # 8: quality stops improving (MODEL.md)
 
   ae_decode:

@@ -4,7 +4,8 @@
     enc = m.encode(images)                  images [B,3,R,R] float RGB in [0,1] -> EncoderOutput
     m.predict_geometry(enc)                 -> vertices [B,N,3] metres, canonical frame (V_mean + dV)
     m.predict_fur(enc)                      -> offsets [B,Hf,Wf,S-1,3] metres (root-relative, canonical), density [B,Hf,Wf]
-    m.sample_texture_latent(enc, steps, cfg_scale, seed) -> z [B,C,h,w]
+    m.sample_texture_latent(enc, steps, cfg_scale, seed, descriptor=) -> z [B,C,h,w] (descriptor [B,35]: the coat
+                                            descriptor, for a flow trained with flow.descriptor)
     m.decode_texture(z)                     -> texture [B,3,Ht,Wt] in [0,1]
     m.losses(batch, stage)                  -> dict of scalar tensors incl. "total" (see `losses`)
     m.set_stage(stage); m.param_groups(stage, lr)   which parameters train, and at which learning rate
@@ -21,7 +22,7 @@ from torch import nn
 from animallift.errors import AnimalLiftError
 
 from . import flow as fm
-from .color import ColorEncoder
+from .color import DESCRIPTOR_FEATURES, ColorEncoder, descriptor_features
 from .config import ModelConfig
 from .encoders import EncoderOutput
 from .flow_unet import FlowUNet
@@ -72,7 +73,8 @@ class AnimalLiftModel(nn.Module):
         self.ae = TextureAutoencoder(a.resolution, a.latent_channels, a.channels, a.res_blocks)
         fl = cfg.flow
         self.flow = FlowUNet(a.latent_channels, d, fl.channels, fl.res_blocks, fl.heads, fl.time_dim, fl.groups,
-                             fl.self_attention)
+                             fl.self_attention, cond_dim=DESCRIPTOR_FEATURES if fl.descriptor else 0,
+                             scale_shift=fl.descriptor)
 
     # -- inference ------------------------------------------------------------------------------
     def encode(self, images: torch.Tensor) -> EncoderOutput:
@@ -115,26 +117,75 @@ class AnimalLiftModel(nn.Module):
         raw = fm.sample(self.fur_flow, enc.context(), (self.fur_channels, g, g), self.cfg.flow.steps, 1.0, seed)
         return split_fur_map(raw, self.cfg.fur.strand_points, self.cfg.loss.fur_unit_m, density_softplus=False)
 
+    def flow_context(self, enc: EncoderOutput) -> torch.Tensor:
+        """The texture flow's context C [B,Lc,D] of cfg.flow.context ("all": EncoderOutput.context(); "final":
+        the colour token and the final tokens)."""
+        if self.cfg.flow.context == "all":
+            return enc.context()
+        if self.cfg.flow.context != "final":
+            raise AnimalLiftError(f"flow.context is {self.cfg.flow.context!r}; use all or final")
+        return torch.cat(([enc.color] if enc.color is not None else []) + [enc.tokens], dim=1)
+
+    @property
+    def texture_needs_descriptor(self) -> bool:
+        """True when the texture flow is conditioned on the coat descriptor (cfg.flow.descriptor)."""
+        return bool(self.cfg.flow.descriptor)
+
+    def flow_condition(self, descriptor: torch.Tensor | None, batch: int) -> torch.Tensor | None:
+        """The texture flow's conditioning vector [B,36] from coat descriptors [B,35] (None for a flow without
+        one); AnimalLiftError when the flow needs descriptors and none are given."""
+        if not self.cfg.flow.descriptor:
+            return None
+        if descriptor is None:
+            raise AnimalLiftError("this texture flow is conditioned on the coat descriptor (flow.descriptor: true) "
+                                  "and none was given: sample it with the photo's animal_descriptor "
+                                  "(animallift.photo.coat_colour), train it with `pipeline train-texture`")
+        cond = descriptor_features(descriptor)
+        if cond.shape[0] != batch:
+            raise AnimalLiftError(f"{cond.shape[0]} coat descriptors for {batch} photos")
+        return cond
+
+    def texture_flow_loss(self, ctx: torch.Tensor, z0: torch.Tensor, uv_mask: torch.Tensor,
+                          descriptor: torch.Tensor | None = None,
+                          generator: torch.Generator | None = None) -> torch.Tensor:
+        """The texture term: flow-matching (or regression) MSE on the AE latent z0 [B,C,h,w] for context ctx,
+        UV-foreground weighted; shared by the joint stage and `pipeline train-texture` (cached context/latents)."""
+        w = uv_weight(uv_mask, z0.shape[-1], self.cfg.loss.flow_fg_weight)
+        cond = self.flow_condition(descriptor, z0.shape[0])
+        if self.cfg.flow.mode == "regression":
+            return fm.weighted_mse(self._regress_latent(ctx, cond), z0, w)
+        return fm.flow_matching_loss(self.flow, z0, ctx, w, self.cfg.flow.cfg_dropout, generator, cond)
+
     @torch.no_grad()
     def sample_texture_latent(self, enc: EncoderOutput, steps: int | None = None, cfg_scale: float | None = None,
-                              seed: int = 0, sampler: str = "euler") -> torch.Tensor:
+                              seed: int = 0, sampler: str = "euler",
+                              descriptor: torch.Tensor | None = None) -> torch.Tensor:
         """-> z [B,C,h,w]: flow sampling from noise (seeded; ``sampler`` euler | heun | midpoint), CFG batched; or
-        one regression pass."""
-        ctx = enc.context()
+        one regression pass. ``descriptor`` [B,35]: the photos' coat descriptors (needed by a flow trained with
+        flow.descriptor)."""
+        return self.sample_latent_from_context(self.flow_context(enc), steps, cfg_scale, seed, sampler, descriptor)
+
+    @torch.no_grad()
+    def sample_latent_from_context(self, ctx: torch.Tensor, steps: int | None = None,
+                                   cfg_scale: float | None = None, seed: int = 0, sampler: str = "euler",
+                                   descriptor: torch.Tensor | None = None) -> torch.Tensor:
+        """:meth:`sample_texture_latent` on a context C [B,Lc,D] (EncoderOutput.context(), e.g. cached)."""
+        cond = self.flow_condition(descriptor, ctx.shape[0])
         n = self.ae.latent_size
         shape = (self.ae.latent_channels, n, n)
         if self.cfg.flow.mode == "regression":
-            return self._regress_latent(ctx)
+            return self._regress_latent(ctx, cond)
         scale = self.cfg.flow.cfg_scale if cfg_scale is None else float(cfg_scale)
         if self.cfg.flow.cfg_dropout == 0.0:
             scale = 1.0  # trained without context dropout: the unconditional branch means nothing
-        return fm.sample(self.flow, ctx, shape, steps or self.cfg.flow.steps, scale, seed, sampler)
+        return fm.sample(self.flow, ctx, shape, steps or self.cfg.flow.steps, scale, seed, sampler, cond)
 
-    def _regress_latent(self, ctx: torch.Tensor) -> torch.Tensor:
+    def _regress_latent(self, ctx: torch.Tensor, cond: torch.Tensor | None = None) -> torch.Tensor:
         """Ablation "w/o flow matching": the same UNet maps (zeros, t=0, C) straight to z0."""
         n = self.ae.latent_size
         z = torch.zeros(ctx.shape[0], self.ae.latent_channels, n, n, device=ctx.device, dtype=ctx.dtype)
-        return self.flow(z, torch.zeros(ctx.shape[0], device=ctx.device, dtype=ctx.dtype), ctx)
+        t = torch.zeros(ctx.shape[0], device=ctx.device, dtype=ctx.dtype)
+        return self.flow(z, t, ctx) if cond is None else self.flow(z, t, ctx, cond=cond)
 
     def decode_texture(self, z: torch.Tensor) -> torch.Tensor:
         """z [B,C,h,w] -> texture [B,3,Ht,Wt] float RGB in [0,1] (UV convention of docs/contracts.md)."""
@@ -180,11 +231,8 @@ class AnimalLiftModel(nn.Module):
             total = total + L.w_fur * out["fur"]
         with torch.no_grad():
             z0 = self.ae.encode(batch["texture"])
-        w = uv_weight(batch["uv_mask"], z0.shape[-1], L.flow_fg_weight)
-        if self.cfg.flow.mode == "regression":
-            out["tex"] = fm.weighted_mse(self._regress_latent(ctx), z0, w)
-        else:
-            out["tex"] = fm.flow_matching_loss(self.flow, z0, ctx, w, self.cfg.flow.cfg_dropout, generator)
+        out["tex"] = self.texture_flow_loss(self.flow_context(enc), z0, batch["uv_mask"],
+                                            batch.get("coat_descriptor"), generator)
         out["total"] = total + L.w_tex * out["tex"]
         return out
 
@@ -251,13 +299,13 @@ class AnimalLiftModel(nn.Module):
 
     @torch.no_grad()
     def predict(self, images: torch.Tensor, steps: int | None = None, cfg_scale: float | None = None,
-                seed: int = 0) -> dict[str, torch.Tensor]:
+                seed: int = 0, descriptor: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
         """Everything for one batch of photos: vertices, fur offsets/density (if a fur head), z, texture."""
         enc = self.encode(images)
         out = {"vertices": self.predict_geometry(enc)}
         if self.fur is not None or self.fur_flow is not None:
             out["fur_offsets"], out["fur_density"] = self.predict_fur(enc, seed)
-        out["latent"] = self.sample_texture_latent(enc, steps, cfg_scale, seed)
+        out["latent"] = self.sample_texture_latent(enc, steps, cfg_scale, seed, descriptor=descriptor)
         out["texture"] = self.decode_texture(out["latent"])
         return out
 

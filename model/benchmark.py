@@ -46,7 +46,9 @@ def time_inference(cfg_path: str, threads: int = 2, vertices: int = 10242, round
             if cfg.fur.enabled:
                 model.predict_fur(enc)
             t3 = time.perf_counter()
-            z = model.sample_texture_latent(enc, steps=steps, seed=0)
+            # a descriptor-conditioned flow samples with one (its cost is the descriptor MLP, negligible)
+            desc = torch.full((1, 35), 50.0) if model.texture_needs_descriptor else None
+            z = model.sample_texture_latent(enc, steps=steps, seed=0, descriptor=desc)
             t4 = time.perf_counter()
             model.decode_texture(z)
             t5 = time.perf_counter()

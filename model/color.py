@@ -45,3 +45,20 @@ class ColorEncoder(nn.Module):
         if images.shape[-1] > self.stat_size or images.shape[-2] > self.stat_size:
             images = nn.functional.adaptive_avg_pool2d(images.float(), self.stat_size)
         return self.mlp(color_statistics(images, self.bins, self.quantiles))[:, None, :]
+
+
+# The coat descriptor (animallift.photo.coat_colour.CoatDescriptor.to_array: CIELAB palette 5x3, palette weights 5,
+# median L*a*b* 3, median sRGB 3, dorsal / ventral / head L*a*b* 3 each = 35 values) as the texture flow's
+# conditioning vector: CIELAB divided by 100 so every entry is O(1), then a constant 1 that marks "present" (the
+# all-zero vector is the unconditional input of classifier-free guidance).
+DESCRIPTOR_LENGTH = 35
+DESCRIPTOR_FEATURES = DESCRIPTOR_LENGTH + 1
+_DESCRIPTOR_SCALE = torch.tensor([0.01] * 15 + [1.0] * 5 + [0.01] * 3 + [1.0] * 3 + [0.01] * 9)
+
+
+def descriptor_features(descriptor: torch.Tensor) -> torch.Tensor:
+    """Coat descriptors [B,35] (CoatDescriptor.to_array rows) -> flow conditioning [B,36] float32."""
+    d = torch.as_tensor(descriptor, dtype=torch.float32)
+    if d.ndim != 2 or d.shape[1] != DESCRIPTOR_LENGTH:
+        raise ValueError(f"coat descriptors are [B,{DESCRIPTOR_LENGTH}], got {tuple(d.shape)}")
+    return torch.cat([d * _DESCRIPTOR_SCALE.to(d.device), d.new_ones(d.shape[0], 1)], dim=1)

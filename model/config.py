@@ -132,6 +132,15 @@ class FlowConfig:
     cfg_scale: float = 3.0
     steps: int = 50
     self_attention: bool = True
+    context: str = "all"
+    """What the flow's cross-attention reads: "all" = [color token, intermediate tokens, final tokens] (paper),
+    "final" = [color token, final tokens] (the 8 x 8 grid: ~9x fewer keys, the CPU flow's choice once the coat
+    descriptor carries the colours)."""
+    descriptor: bool = False
+    """Condition on the photo's coat descriptor (the animal's CIELAB palette and region colours) through
+    adaptive group norm (FiLM of every ResBlock, next to the time embedding), dropped with the context for CFG.
+    Trained by `pipeline train-texture`; the texture_flow stage then computes the descriptor under the
+    recognizer's mask."""
 
 
 @dataclass

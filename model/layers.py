@@ -32,13 +32,19 @@ class TokenBlock(nn.Module):
 
 
 class ResBlock(nn.Module):
-    """Conv residual block [B,Cin,H,W] -> [B,Cout,H,W]: (GN, SiLU, conv3x3) x 2 with an optional time shift."""
+    """Conv residual block [B,Cin,H,W] -> [B,Cout,H,W]: (GN, SiLU, conv3x3) x 2 with an optional time shift.
 
-    def __init__(self, cin: int, cout: int, time_dim: int = 0, groups: int = 8):
+    ``scale_shift`` (adaptive group norm, FiLM): the embedding gives a scale and a shift of the second norm,
+    h = GN(h) (1 + s) + b, instead of a shift added before it. A shift alone is washed out by the norm's own
+    centring for a constant-per-sample input; a scale is not, so a conditioning vector added to the time
+    embedding reaches every block (the coat descriptor of the texture flow)."""
+
+    def __init__(self, cin: int, cout: int, time_dim: int = 0, groups: int = 8, scale_shift: bool = False):
         super().__init__()
         self.norm1 = group_norm(cin, groups)
         self.conv1 = nn.Conv2d(cin, cout, 3, padding=1)
-        self.time = nn.Linear(time_dim, cout) if time_dim else None
+        self.scale_shift = bool(scale_shift and time_dim)
+        self.time = nn.Linear(time_dim, cout * (2 if self.scale_shift else 1)) if time_dim else None
         self.norm2 = group_norm(cout, groups)
         self.conv2 = nn.Conv2d(cout, cout, 3, padding=1)
         self.skip = nn.Conv2d(cin, cout, 1) if cin != cout else nn.Identity()
@@ -46,7 +52,11 @@ class ResBlock(nn.Module):
     def forward(self, x: torch.Tensor, temb: torch.Tensor | None = None) -> torch.Tensor:
         h = self.conv1(F.silu(self.norm1(x)))
         if self.time is not None and temb is not None:
-            h = h + self.time(F.silu(temb))[:, :, None, None]
+            e = self.time(F.silu(temb))[:, :, None, None]
+            if self.scale_shift:
+                scale, shift = e.chunk(2, dim=1)
+                return self.skip(x) + self.conv2(F.silu(self.norm2(h) * (1.0 + scale) + shift))
+            h = h + e
         h = self.conv2(F.silu(self.norm2(h)))
         return self.skip(x) + h
 

@@ -29,12 +29,10 @@ def encode(p: EncodeParams, *, image: ImageInput, recognize) -> dict[str, np.nda
     import torch
 
     from animallift.imaging import load_image
-    from animallift.preprocess import crop_square
-    from animallift.recognize.recognition import square_box
+    from animallift.preprocess import model_input
 
     model, _ = load_model(p)
-    box = square_box(recognize["animal_box"], margin=(1.0 / p.fill - 1.0) / 2.0)
-    x = crop_square(load_image(image.path).rgb, box, model.cfg.image_size)
+    x, box = model_input(load_image(image.path).rgb, recognize["animal_box"], p.fill, model.cfg.image_size)
     with torch.inference_mode():
         enc = model.encode(torch.from_numpy(x)[None])
     out = {"tokens": enc.tokens.numpy(), "intermediate": enc.intermediate.numpy(), "image": x,

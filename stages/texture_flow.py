@@ -1,4 +1,10 @@
-"""texture_flow: encoder features -> texture latent z, sampled by the conditional flow (Euler, CFG)."""
+"""texture_flow: encoder features (+ the photo's coat descriptor) -> texture latent z, sampled by the conditional
+flow (Euler, CFG).
+
+A flow trained with ``flow.descriptor`` (``pipeline train-texture``) is conditioned on the coat descriptor of the
+animal: :func:`animallift.photo.coat_colour.animal_descriptor` of the photo under the recognizer's mask, the code
+that read the training renders under their exact masks.
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -8,7 +14,7 @@ import numpy as np
 
 from animallift.engine.contract import out
 from animallift.engine.params import param
-from animallift.engine.stage import declare
+from animallift.engine.stage import ImageInput, declare
 from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
                                       package_weight_files)
 
@@ -25,15 +31,26 @@ class TextureFlowParams(ModelParams):
             raise ValueError(f"steps must be >= 1, got {self.steps}")
 
 
-def texture_flow(p: TextureFlowParams, *, encode) -> dict[str, np.ndarray]:
-    """-> z float32 [C,h,w] (the texture autoencoder's latent)."""
+def texture_flow(p: TextureFlowParams, *, encode, image: ImageInput, recognize) -> dict[str, np.ndarray]:
+    """-> z float32 [C,h,w] (the texture autoencoder's latent), descriptor float32 [35] (zeros when the flow
+    reads none)."""
+    import torch
+
     check_same_model(p, encode, "texture_flow")
     model, _ = load_model(p)
+    desc = np.zeros(35, np.float32)
+    if model.texture_needs_descriptor:
+        from animallift.imaging import load_image
+        from animallift.photo.coat_colour import animal_descriptor
+
+        desc = animal_descriptor(load_image(image.path).rgb, recognize["mask"]).to_array()
     z = model.sample_texture_latent(encoder_output(encode), steps=p.steps, cfg_scale=p.cfg_scale, seed=p.seed,
-                                       sampler=p.sampler)
-    return {"z": z[0].numpy().astype(np.float32), "model_id": np.asarray(encode["model_id"])}
+                                    sampler=p.sampler,
+                                    descriptor=torch.from_numpy(desc)[None] if model.texture_needs_descriptor else None)
+    return {"z": z[0].numpy().astype(np.float32), "descriptor": desc, "model_id": np.asarray(encode["model_id"])}
 
 
-DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="1", inputs=("encode",),
-                      params=TextureFlowParams, codec="safetensors",
-                      outputs={"z": out("float32", "C", "h", "w"), "model_id": out("uint8", 32)}, fn=texture_flow, files=package_weight_files)
+DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="2",
+                      inputs=("encode", "image", "recognize"), params=TextureFlowParams, codec="safetensors",
+                      outputs={"z": out("float32", "C", "h", "w"), "descriptor": out("float32", 35),
+                               "model_id": out("uint8", 32)}, fn=texture_flow, files=package_weight_files)

@@ -240,6 +240,17 @@ def coat_descriptor(rgb: np.ndarray, mask: np.ndarray, *, head_xy: tuple[float, 
         head_lab=(region(head_region) if head is not None else median).astype(f32))
 
 
+def animal_descriptor(rgb: np.ndarray, mask: np.ndarray, config: DescriptorConfig = DescriptorConfig()
+                      ) -> CoatDescriptor:
+    """The descriptor the texture flow is conditioned on, by the same code for photos (the recognizer's mask)
+    and renders (their exact mask): :func:`coat_descriptor` with the head at :func:`head_point`. ``rgb`` float
+    [H,W,3] in [0,1]; ``mask`` uint8 [H,W] (255 = animal) or float in [0,1]."""
+    mask = np.asarray(mask)
+    m = mask.astype(np.float32) / 255.0 if mask.dtype == np.uint8 else mask.astype(np.float32)
+    rgb = np.asarray(rgb, dtype=np.float32)
+    return coat_descriptor(rgb, m, head_xy=head_point(rgb, m), config=config)
+
+
 # ------------------------------------------------------------------------------------------ the coat classes
 COAT_REFERENCES_RGB: dict[str, tuple[int, int, int]] = {
     "white": (230, 226, 216), "cream": (218, 196, 158), "golden": (190, 146, 88), "ginger": (185, 100, 48),

@@ -27,7 +27,9 @@ def predict_for_sheet(model, batch: dict, stage: str, seed: int = 0) -> dict[str
     if getattr(model, "fur", None) is not None or getattr(model, "fur_flow", None) is not None:
         _, density = model.predict_fur(enc)
         out["fur_density"] = density.cpu().numpy()
-    z = model.sample_texture_latent(enc, seed=seed)
+    if model.texture_needs_descriptor and batch.get("coat_descriptor") is None:
+        return out  # a descriptor-conditioned flow is trained (and previewed) by `pipeline train-texture`
+    z = model.sample_texture_latent(enc, seed=seed, descriptor=batch.get("coat_descriptor"))
     out["texture"] = model.decode_texture(z).cpu().numpy()
     return out
 

@@ -97,3 +97,49 @@ def test_sampler_kv_cache_matches_uncached_sampling():
         plain = fm.euler_sample(lambda z, t: fm.guided_velocity(net, z, t, ctx, 3.0), noise, 3)
     assert torch.allclose(cached, plain, atol=1e-5)
     assert not torch.allclose(cached, noise, atol=1e-3)
+
+
+def _cond_net():
+    torch.manual_seed(0)
+    net = FlowUNet(4, 16, [8, 16], res_blocks=1, heads=2, time_dim=16, groups=4, cond_dim=6, scale_shift=True).eval()
+    for p in net.parameters():
+        torch.nn.init.normal_(p, std=0.2)
+    return net
+
+
+def test_the_conditioning_vector_reaches_the_velocity_and_cfg_zeroes_it():
+    import pytest
+
+    net = _cond_net()
+    z, t, ctx = torch.randn(2, 4, 8, 8), torch.rand(2), torch.randn(2, 5, 16)
+    c = torch.randn(2, 6)
+    with torch.no_grad():
+        v = net(z, t, ctx, cond=c)
+        assert not torch.allclose(v, net(z, t, ctx, cond=c * 2.0), atol=1e-3)  # FiLM: the vector matters
+        uncond = net(z, t, torch.zeros_like(ctx), cond=torch.zeros_like(c))
+        g3 = fm.guided_velocity(net, z, t, ctx, 3.0, cond=c)
+        assert torch.allclose(g3, uncond + 3.0 * (v - uncond), atol=1e-4)
+        cached = fm.sample(net, ctx, (4, 8, 8), steps=2, cfg_scale=3.0, seed=1, cond=c)
+        plain = fm.euler_sample(lambda zz, tt: fm.guided_velocity(net, zz, tt, ctx, 3.0, cond=c),
+                                torch.randn((2, 4, 8, 8), generator=torch.Generator().manual_seed(1)), 2)
+        assert torch.allclose(cached, plain, atol=1e-4)
+    with pytest.raises(ValueError, match=r"\[B,6\]"):
+        net(z, t, ctx)
+
+
+def test_cfg_dropout_drops_context_and_vector_of_the_same_samples():
+    ctx, cond = torch.ones(400, 2, 3), torch.ones(400, 5)
+    c2, v2 = fm.drop_context(ctx, 0.3, torch.Generator().manual_seed(0), cond)
+    kept_ctx, kept_vec = c2[:, 0, 0] > 0, v2[:, 0] > 0
+    assert torch.equal(kept_ctx, kept_vec) and 0.6 < kept_ctx.float().mean() < 0.8
+
+
+def test_adaptive_group_norm_scales_what_a_shift_cannot():
+    from animallift.model.layers import ResBlock
+
+    torch.manual_seed(0)
+    block = ResBlock(8, 8, time_dim=4, groups=4, scale_shift=True)
+    assert block.time.out_features == 16
+    x = torch.randn(1, 8, 6, 6)
+    a, b = block(x, torch.zeros(1, 4)), block(x, torch.ones(1, 4))
+    assert not torch.allclose(a, b)

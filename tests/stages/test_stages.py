@@ -100,6 +100,35 @@ def test_learned_texture_pipeline_runs(tmp_path):
     assert res.records["ae_decode"].status == "computed" and "texture" not in res.records
 
 
+def test_a_descriptor_flow_reads_the_coat_under_the_mask(tmp_path):
+    """With flow.descriptor the texture_flow stage computes the photo's coat descriptor (the code that read the
+    training renders) for the flow: a red and a blue animal give their own descriptors (a random-init flow's
+    output layer is zero, so that the flow reads them is tested on trained weights in tests/train)."""
+    import yaml
+
+    from animallift.evaluate.pipeline_predictor import PipelinePredictor
+    from animallift.imaging import write_png
+
+    cfg = yaml.safe_load((ROOT / "configs" / "tiny.yaml").read_text())
+    cfg["flow"]["descriptor"] = True
+    (tmp_path / "desc.yaml").write_text(yaml.safe_dump(cfg))
+    stages = ("encode", "geometry", "fur", "texture_flow", "ae_decode")
+    overrides = tuple(f"{s}.config={tmp_path / 'desc.yaml'}" for s in stages) + tuple(
+        f"{s}.checkpoint=" for s in stages) + ("texture_flow.steps=2",)
+    flows = []
+    for name, colour in (("red", (0.8, 0.1, 0.1)), ("blue", (0.1, 0.2, 0.8))):
+        img = np.zeros((64, 64, 4), np.float32)
+        img[8:56, 8:56, :3] = colour
+        img[8:56, 8:56, 3] = 1.0
+        write_png(tmp_path / f"{name}.png", img)
+        pred = PipelinePredictor(ROOT / "configs" / "pipeline_flow_texture.yaml", overrides=overrides,
+                                 outputs=("texture_flow",))
+        flows.append(pred.run_stages(tmp_path / f"{name}.png")["texture_flow"])
+    red, blue = flows
+    assert red["descriptor"][21] > 20 and blue["descriptor"][22] < -20   # median a* (red), b* (blue)
+    assert red["z"].shape == blue["z"].shape == (4, 8, 8)
+
+
 def test_recognition_reaches_usd_and_asset_json(real_run):
     """What the recognizer read lands in asset.json and the SkelRoot customData; a user override wins."""
     import json
