@@ -208,8 +208,9 @@ class AnimalLiftModel(nn.Module):
           fur_offsets  [B,Hf,Wf,S-1,3] metres; fur_density [B,Hf,Wf]; fur_mask [B,Hf,Wf] bool  (joint, if fur)
         stage "ae": {"ae_recon", "ae_latent", "ae", "total" = ae}.
         stage "joint": mesh terms {"vert", "edge", "lap", "reg", "mesh"}, fur terms {"fur_offsets",
-          "fur_density", "fur"} (or {"fur_flow", "fur"}), texture {"tex"} (flow MSE or latent regression MSE),
-          "total" = w_mesh mesh + w_fur fur + w_tex tex (10, 1, 1). The AE is used frozen (no grad) to get z0.
+          "fur_density", "fur"} (or {"fur_flow", "fur"}), texture {"tex"} (flow MSE or latent regression MSE;
+          left out for a coat-descriptor flow when the batch has no "coat_descriptor" [B,35]: that flow trains
+          with `pipeline train-texture`), "total" = w_mesh mesh + w_fur fur + w_tex tex (10, 1, 1). The AE is used frozen (no grad) to get z0.
         `generator` seeds the flow noise, t and CFG dropout (None: torch's global RNG)."""
         L = self.cfg.loss
         if stage == "ae":
@@ -229,6 +230,11 @@ class AnimalLiftModel(nn.Module):
             out["fur_flow"] = fm.flow_matching_loss(self.fur_flow, target, ctx, w, 0.0, generator)
             out["fur"] = out["fur_flow"]
             total = total + L.w_fur * out["fur"]
+        if self.texture_needs_descriptor and batch.get("coat_descriptor") is None:
+            # a coat-descriptor flow trains afterwards on cached features (`pipeline train-texture`): the joint
+            # stage then trains the encoder and the heads only
+            out["total"] = total
+            return out
         with torch.no_grad():
             z0 = self.ae.encode(batch["texture"])
         out["tex"] = self.texture_flow_loss(self.flow_context(enc), z0, batch["uv_mask"],

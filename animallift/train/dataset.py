@@ -159,16 +159,22 @@ class AnimalDataset(Dataset):
     def __getitem__(self, index: int) -> dict:
         return self.load(index, None)
 
-    def load_images(self, index: int) -> dict[str, np.ndarray]:
-        """The stored pictures of the sample at ``index``, as written (no resampling, no augmentation):
+    def load_images(self, index: int, names: tuple[str, ...] = ("image", "mask", "texture")
+                    ) -> dict[str, np.ndarray]:
+        """The stored pictures ``names`` of the sample at ``index``, as written (no resampling, no augmentation):
         image uint8 [R,R,3], mask uint8 [R,R] (255 = animal; all 255 when the sample has none), texture uint8
         [Ht,Wt,3] — what texture training reads (the coat descriptor needs the exact mask)."""
         folder = self.root / "samples" / self.records[index]["id"]
-        image = read_image_u8(folder / "image.png", 3)
-        mask_path = folder / "mask.png"
-        mask = (read_image_u8(mask_path, 1)[:, :, 0] if mask_path.is_file()
-                else np.full(image.shape[:2], 255, np.uint8))
-        return {"image": image, "mask": mask, "texture": read_image_u8(folder / "texture.png", 3)}
+        out = {}
+        if "image" in names:
+            out["image"] = read_image_u8(folder / "image.png", 3)
+        if "mask" in names:
+            mask_path = folder / "mask.png"
+            out["mask"] = (read_image_u8(mask_path, 1)[:, :, 0] if mask_path.is_file() else
+                           np.full(read_image_u8(folder / "image.png", 3).shape[:2], 255, np.uint8))
+        if "texture" in names:
+            out["texture"] = read_image_u8(folder / "texture.png", 3)
+        return out
 
     def load(self, index: int, aug_seed: int | None) -> dict:
         """The sample at ``index``; augmented with ``aug_seed`` when both it and an augmenter are set."""

@@ -113,14 +113,19 @@ def images_digest(ds) -> str:
     return h.hexdigest()
 
 
-def encoder_digest(model) -> str:
-    """sha256 over the encoder's tensors (float32 values): the tokens depend on nothing else of a checkpoint,
-    so a head run started from another head run's result reuses its cache."""
+def module_digest(module) -> str:
+    """sha256 over a module's tensors (names and float32 values)."""
     h = hashlib.sha256()
-    for name, tensor in sorted(model.encoder.state_dict().items()):
+    for name, tensor in sorted(module.state_dict().items()):
         h.update(name.encode())
         h.update(tensor.detach().to("cpu", torch.float32).contiguous().numpy().tobytes())
     return h.hexdigest()
+
+
+def encoder_digest(model) -> str:
+    """sha256 over the encoder's tensors (float32 values): the tokens depend on nothing else of a checkpoint,
+    so a head run started from another head run's result reuses its cache."""
+    return module_digest(model.encoder)
 
 
 def cache_key(model, ds, views: int, seed: int, augment) -> str:

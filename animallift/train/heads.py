@@ -76,11 +76,10 @@ def rebuild_with_config(init_model, config: Path, template):
 
     cfg = load_config(config)
     a, b = config_to_dict(cfg), config_to_dict(init_model.cfg)
-    # flow.descriptor alone may differ: that flow (and its AE) are trained afterwards by `pipeline train-texture`
-    # (MODEL.md's recipe), so here it is copied where shapes match and otherwise starts fresh
-    a_flow, b_flow = dict(a.get("flow", {})), dict(b.get("flow", {}))
-    a_flow.pop("descriptor", None), b_flow.pop("descriptor", None)
-    a, b = {**a, "flow": a_flow}, {**b, "flow": b_flow}
+    # flow.descriptor and flow.context may differ: that flow (and its AE) are trained afterwards by
+    # `pipeline train-texture` (MODEL.md's recipe), so here it is copied where shapes match, else starts fresh
+    texture_keys = ("descriptor", "context")
+    a, b = ({**d, "flow": {k: v for k, v in d.get("flow", {}).items() if k not in texture_keys}} for d in (a, b))
     changed = [k for k in FROZEN_SECTIONS if a.get(k) != b.get(k)]
     if changed:
         raise InputError(f"--config {config} changes {', '.join(changed)} of the --init checkpoint; head training "

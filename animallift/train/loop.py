@@ -174,6 +174,9 @@ def train(opts: TrainOptions, template=None) -> dict:
     if plan.total <= 0:
         raise InputError("nothing to train: train.ae_steps + train.joint_steps (or --steps) is 0")
     tc = cfg.train
+    if cfg.flow.descriptor and plan.joint_steps > 0 and opts.progress and info.is_main:
+        print("note: flow.descriptor is set, so the joint stage trains the encoder and heads but not the texture "
+              "flow; train that flow afterwards with `pipeline train-texture` (MODEL.md)", flush=True)
     device = info.device
     model.to(device).train()
     mask = trainable_mask(model)

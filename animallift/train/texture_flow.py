@@ -101,34 +101,35 @@ def build_texture_model(init: Path, config: Path, template):
     return model
 
 
-def _weights_digest(module: torch.nn.Module) -> str:
-    h = hashlib.sha256()
-    for name, t in sorted(module.state_dict().items()):
-        h.update(name.encode())
-        h.update(t.detach().cpu().contiguous().numpy().tobytes())
-    return h.hexdigest()[:24]
-
-
 def _uv_mask(template, res: int) -> torch.Tensor:
     return torch.from_numpy(np.asarray(template.uv_mask(res), dtype=np.float32))[None, None]
 
 
 def _textures(ds, rows) -> torch.Tensor:
-    return torch.from_numpy(np.stack([ds.load_images(int(i))["texture"] for i in rows])).permute(0, 3, 1, 2) \
-        .float().div(255.0)
+    return torch.from_numpy(np.stack([ds.load_images(int(i), ("texture",))["texture"] for i in rows])) \
+        .permute(0, 3, 1, 2).float().div(255.0)
+
+
+def _per_texture(metric, pred: torch.Tensor, target: torch.Tensor, mask: torch.Tensor) -> float:
+    """Mean over a batch [B,3,H,W] of `pipeline eval`'s per-texture metric (animallift.evaluate.texture) under
+    the UV mask [1,1,H,W], so training reports what the evaluation reports."""
+    m = mask[0, 0].numpy() > 0.5
+    p, g = pred.permute(0, 2, 3, 1).numpy(), target.permute(0, 2, 3, 1).numpy()
+    return float(np.mean([metric(p[i], g[i], m) for i in range(len(p))]))
 
 
 def masked_psnr(pred: torch.Tensor, target: torch.Tensor, mask: torch.Tensor) -> float:
-    """PSNR (dB) over the texels where mask [1,1,H,W] > 0.5, for [B,3,H,W] images in [0,1]."""
-    m = (mask > 0.5).expand_as(pred)
-    mse = float(((pred - target) ** 2)[m].mean())
-    return float(10.0 * np.log10(1.0 / max(mse, 1e-12)))
+    """Mean PSNR (dB) of a batch of textures over the UV-occupied texels."""
+    from animallift.evaluate.texture import masked_psnr as psnr
+
+    return _per_texture(psnr, pred, target, mask)
 
 
 def masked_l1(pred: torch.Tensor, target: torch.Tensor, mask: torch.Tensor) -> float:
-    """Mean |pred − target| over the UV-occupied texels (the eval's UV L1), [B,3,H,W] in [0,1]."""
-    m = (mask > 0.5).expand_as(pred)
-    return float((pred - target).abs()[m].mean())
+    """Mean UV L1 (the eval's tex_l1) of a batch of textures."""
+    from animallift.evaluate.texture import masked_l1 as l1
+
+    return _per_texture(l1, pred, target, mask)
 
 
 # ------------------------------------------------------------------------------------------- training loop
@@ -173,11 +174,10 @@ class _Phase:
         return True
 
     def lr_at(self, step: int) -> float:
-        w = self.opts.warmup_steps
-        if step < w:
-            return self.lr * (step + 1) / w
-        frac = (step - w) / max(1, self.steps - w)
-        return self.lr * 0.5 * (1.0 + np.cos(np.pi * min(1.0, frac)))
+        """Linear warm-up then cosine to 0 over the phase (the schedule of `pipeline train`'s stages)."""
+        from animallift.train.optim import StagePlan
+
+        return self.lr * StagePlan(0, self.steps, self.opts.warmup_steps).lr_factor(step)
 
     def update(self, loss: torch.Tensor) -> None:
         for g in self.opt.param_groups:
@@ -265,15 +265,15 @@ def _write_cache(path: Path, tensors: dict[str, torch.Tensor], key: str) -> None
 def context_cache(model, ds, split: str, opts: TextureTrainOptions) -> dict[str, torch.Tensor]:
     """{"context" float16 [n,Lc,D], "descriptor" float32 [n,35]} of a split (built once, keyed on the encoder's
     weights, the sample ids and their image bytes)."""
-    from animallift.imaging import file_digest
     from animallift.photo.coat_colour import animal_descriptor
+    from animallift.train.feature_cache import encoder_digest, images_digest, module_digest
     from animallift.photo.mask import mask_bbox
     from animallift.preprocess import model_input
 
     ids = ds.ids
-    digests = [file_digest(ds.root / "samples" / i / "image.png") for i in ids]
-    key = _cache_key("context", ids, {"images": digests, "encoder": _weights_digest(model.encoder),
-                                      "color": _weights_digest(model.color) if model.color is not None else "",
+    # the image and the exact mask (crop box, descriptor) of every sample
+    key = _cache_key("context", ids, {"images": images_digest(ds), "encoder": encoder_digest(model),
+                                      "color": module_digest(model.color) if model.color is not None else "",
                                       "fill": 0.65, "size": model.cfg.image_size,
                                       "flow_context": model.cfg.flow.context})
     path = opts.out / "cache" / f"context.{split}.safetensors"
@@ -300,10 +300,11 @@ def context_cache(model, ds, split: str, opts: TextureTrainOptions) -> dict[str,
 def latent_cache(model, ds, split: str, opts: TextureTrainOptions) -> torch.Tensor:
     """AE latents float32 [n,C,h,w] of a split's GT textures (keyed on the AE encoder and the texture bytes)."""
     from animallift.imaging import file_digest
+    from animallift.train.feature_cache import module_digest
 
     ids = ds.ids
     key = _cache_key("latent", ids, {"textures": [file_digest(ds.root / "samples" / i / "texture.png") for i in ids],
-                                     "ae": _weights_digest(model.ae)})
+                                     "ae": module_digest(model.ae)})
     path = opts.out / "cache" / f"latent.{split}.safetensors"
     cached = _read_cache(path, key)
     if cached is not None:
@@ -433,10 +434,12 @@ def train_texture(opts: TextureTrainOptions, template=None) -> dict:
         torch.set_num_threads(int(opts.threads))
     torch.manual_seed(opts.seed)
     template = template or load_template()
-    opts.out.mkdir(parents=True, exist_ok=True)
     model = build_texture_model(opts.init, opts.config, template)
     train_ds = _split(opts.data, "train", template, opts.train_limit)
     val_ds = _split(opts.data, "val", template, opts.val_limit)
+    if "flow" in opts.phases and "ae" not in opts.phases and latest_checkpoint(opts.out / "ae") is None:
+        raise InputError(f"{opts.out}/ae has no AE checkpoint; run the ae phase first (--phases ae)")
+    opts.out.mkdir(parents=True, exist_ok=True)  # only once the inputs are known to be good
     summary_path = opts.out / "summary.json"
     summary = read_json(summary_path, "summary") if summary_path.is_file() else {}
     summary["options"] = {k: (str(v) if isinstance(v, Path) else v) for k, v in dataclasses.asdict(opts).items()}
@@ -447,8 +450,6 @@ def train_texture(opts: TextureTrainOptions, template=None) -> dict:
             summary["ae"] = done
     else:  # the AE of a finished (or running) phase 1
         latest = latest_checkpoint(opts.out / "ae")
-        if latest is None and "flow" in opts.phases:
-            raise InputError(f"{opts.out}/ae has no AE checkpoint; run the ae phase first (--phases ae)")
         if latest is not None:
             model.ae.load_state_dict(load_checkpoint(latest, template).ae.state_dict())
     if "context" in opts.phases:

@@ -143,3 +143,23 @@ def test_adaptive_group_norm_scales_what_a_shift_cannot():
     x = torch.randn(1, 8, 6, 6)
     a, b = block(x, torch.zeros(1, 4)), block(x, torch.ones(1, 4))
     assert not torch.allclose(a, b)
+
+
+def test_the_joint_stage_leaves_a_descriptor_flow_to_train_texture():
+    """`pipeline train` with flow.descriptor trains the heads and encoder; without descriptors in the batch the
+    texture term is left out instead of failing (train-texture trains that flow); with them it is there."""
+    from pathlib import Path
+
+    from animallift.model import build_model, load_config
+    from tests.model.model_fixtures import icosphere_template, make_batch
+
+    cfg = load_config(Path(__file__).resolve().parents[2] / "configs" / "tiny.yaml")
+    cfg.flow.descriptor = True
+    torch.manual_seed(0)
+    template = icosphere_template()
+    m = build_model(cfg, template)
+    batch = make_batch(cfg, template)
+    without = m.losses(batch, "joint")
+    assert "tex" not in without and torch.isfinite(without["total"])
+    with_desc = m.losses({**batch, "coat_descriptor": torch.full((2, 35), 40.0)}, "joint")
+    assert "tex" in with_desc and with_desc["total"] > without["total"]

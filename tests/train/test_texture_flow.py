@@ -85,5 +85,6 @@ def test_a_config_that_changes_the_encoder_is_one_clear_error(setup, tmp_path, c
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "changes encoder" in err[0]
+    assert not (tmp_path / "run").exists()  # bad input leaves no run folder behind
     assert main(_args(setup, tmp_path / "run2", "--phases", "flow")) == 2  # no AE yet: say so
-    assert "run the ae phase first" in capsys.readouterr().err
+    assert "run the ae phase first" in capsys.readouterr().err and not (tmp_path / "run2").exists()
