@@ -179,6 +179,21 @@ def _triangulate(quads: np.ndarray, verts: np.ndarray) -> np.ndarray:
     return t.reshape(-1, 3), use02
 
 
+def _exact_regress(R: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """R [J,N] · V [N,3] as float64 [J,3] with exactly rounded sums (``math.fsum``) over each row's non-zero
+    weights. A BLAS matmul picks its kernel by CPU, and an AMD EPYC and the machine that recorded the template's
+    bytes disagreed in the last bit of some joints; exact sums are the same bytes on every machine."""
+    import math
+
+    R = np.asarray(R, dtype=np.float64)
+    out = np.zeros((R.shape[0], V.shape[1]), dtype=np.float64)
+    for j in range(R.shape[0]):
+        nz = np.flatnonzero(R[j])
+        for c in range(V.shape[1]):
+            out[j, c] = math.fsum((R[j, nz] * V[nz, c]).tolist())
+    return out
+
+
 def build_template(config: TemplateConfig | None = None) -> CanonicalTemplate:
     """Build the template from scratch (deterministic; ~2 s at the default config)."""
     cfg = config or TemplateConfig()
@@ -211,11 +226,11 @@ def build_template(config: TemplateConfig | None = None) -> CanonicalTemplate:
 
     defs, end_defs = joint_definitions(cage)
     R = regressor_matrix(defs, len(V))
-    joints = R.astype(np.float64) @ V
+    joints = _exact_regress(R, V)
     Re = regressor_matrix({**{k: v for k, v in end_defs.items()},
                            **{k: {0: 0.0} for k in defs if k not in end_defs}}, len(V))
     from animallift.canon.skeleton import JOINT_INDEX
-    bone_ends = {k: Re[JOINT_INDEX[k]].astype(np.float64) @ V for k in end_defs}
+    bone_ends = {k: _exact_regress(Re[JOINT_INDEX[k]][None], V)[0] for k in end_defs}
 
     vertex_region = [None] * len(V)
     vertex_part = np.zeros(len(V), dtype=np.int64)

@@ -16,7 +16,9 @@ MEAN_SHA256 = {
     "uv": "bfec80748c7c422f2f9a5c161855bb35c692dc284fe5e882d774c57879ee0681",
     "face_part": "4a4f0ef23ffae678de4ca48339ed48865d150b7533b2a476e5c27487f5d20fd4",
     "skin_weights": "3f52b713ab4bffa28f1ca46a021adf8dc2991892ad82a79794b74b8033811431",
-    "joints": "ec8fb49439f1de964e03d72337a5ca482a7a03ff0fbbe27c26d2f65f35f99131",
+    # re-recorded in session 7: the joints are now exact sums (template._exact_regress) instead of a BLAS matmul,
+    # whose last bit differed between CPUs (ec8fb494… before, d964a670… on an AMD EPYC)
+    "joints": "5b5de89064f75cd49401f5822a1157d8b5c5e411fc5cf612d0f8cf12c4bc1e7e",
 }
 NEW_KEYS = ("skull_width", "skull_length", "forehead", "mane", "shoulder_mass", "haunch_mass", "waist", "leg_taper",
             "paw_size", "plantigrade")

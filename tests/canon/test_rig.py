@@ -96,3 +96,17 @@ def test_sixty_degree_bends_keep_volume(template):
         t = v[template.faces].astype(np.float64)
         n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
         assert (np.einsum("fa,fa->f", n, np.einsum("fab,fb->fa", R, n0)) <= 0).sum() == 0, joint
+
+
+def test_template_joints_are_exact_sums_the_same_on_every_cpu():
+    """The template's joints are R · V with exactly rounded sums: no BLAS kernel (chosen per CPU) decides the last
+    bit. A sum whose naive float evaluation loses a term shows the difference."""
+    from animallift.canon.template import _exact_regress
+
+    R = np.array([[1.0, 1.0, -1.0, 0.0]])
+    V = np.array([[1e16], [1.0], [1e16], [5.0]])
+    assert _exact_regress(R, V)[0, 0] == 1.0  # left to right in floats: (1e16 + 1) - 1e16 = 0
+    rng = np.random.default_rng(0)
+    R = rng.random((5, 40)) * (rng.random((5, 40)) < 0.2)
+    V = rng.normal(size=(40, 3))
+    assert np.allclose(_exact_regress(R, V), R @ V, rtol=0, atol=1e-12)
