@@ -10,6 +10,10 @@ sums its classes per species (:func:`animallift.recognize.species_map.species_sc
 overall and per species, the mean animal mass and probability on the true species, the confusion matrix and
 the CPU seconds per sample.
 
+``--blur 2,4`` adds a diagnostic: the same accuracy with the renders *and* the devset photos (whole frame, resized
+to the render size) blurred by a Gaussian of each sigma (pixels at the render size), so "how much fine detail
+does the classifier use on photos, and do our renders carry any" is one table.
+
 ``--crop`` adds the pipeline's second view (the square crop around the render's mask; the bar is on the whole
 frame). ``--sheet`` draws renders beside the devset photos (../shared/photos, research-only: benchmarks/out/ is
 git-ignored); ``--docs-sheet`` draws renders only (safe for docs/).
@@ -93,6 +97,51 @@ def _photo_panels(res: int) -> list[tuple[str, np.ndarray]]:
     return out
 
 
+def _photo_items(res: int) -> list[tuple[str, np.ndarray]]:
+    """(species, float32 [s,s,3]) of every devset photo, whole frame, long side resized to ``res`` (no crop)."""
+    from animallift.imaging import load_image
+    from animallift.synth.datagen_sheet import resize
+
+    out = []
+    for p in sorted(PHOTOS.glob("*.jp*g")) + sorted(PHOTOS.glob("*.png")):
+        try:
+            img = np.asarray(load_image(p).rgb, np.float32)
+        except Exception:
+            continue
+        h, w = img.shape[:2]
+        s = max(h, w)
+        pad = np.full((s, s, 3), 0.5, np.float32)  # square canvas so one resize keeps the aspect
+        pad[(s - h) // 2:(s - h) // 2 + h, (s - w) // 2:(s - w) // 2 + w] = img
+        out.append((p.name.split("_")[0], resize(pad, res)))
+    return out
+
+
+def blur_table(renders, sigmas: list[float], res: int) -> list[dict]:
+    """Species accuracy and mean p(true) of the renders and the devset photos (all / non-dog) at each blur sigma
+    (0 = as is). Photos missing (a clone without ../shared/photos): render rows only."""
+    from scipy import ndimage
+
+    from animallift.canon.morphology import SPECIES
+
+    groups = {"renders": [(x[1], x[3].astype(np.float32) / 255.0) for x in renders]}
+    photos = _photo_items(res)
+    if photos:
+        groups["devset photos"] = photos
+        groups["devset photos, non-dog"] = [x for x in photos if x[0] != "dog"]
+    table = []
+    for name, items in groups.items():
+        for sigma in [0.0] + sigmas:
+            right, p_true = [], []
+            for sp, img in items:
+                x = ndimage.gaussian_filter(img, (sigma, sigma, 0)) if sigma > 0 else img
+                scores, _, _ = classify(np.clip(np.round(x * 255.0), 0, 255).astype(np.uint8))
+                right.append(SPECIES[int(np.argmax(scores))] == sp)
+                p_true.append(float(scores[SPECIES.index(sp)]))
+            table.append({"images": name, "n": len(items), "blur_sigma_px": sigma,
+                          "accuracy": float(np.mean(right)), "mean_p_true": float(np.mean(p_true))})
+    return table
+
+
 def write_sheet(path: Path, renders, species_order, per_species: int, res: int, photos: bool) -> None:
     """A grid: one row per species, ``per_species`` renders, then (``photos``) that species' devset photos."""
     from animallift.synth.datagen_io import to_uint8, write_image
@@ -126,6 +175,9 @@ def main(argv=None) -> int:
     ap.add_argument("--crop", action="store_true",
                     help="also classify the crop around the render's mask (the pipeline's recognizer view); the "
                          "issue-14 bar is on the whole frame alone (default)")
+    ap.add_argument("--blur", default="",
+                    help="comma-separated Gaussian sigmas (px at the render size): also classify the renders and the "
+                         "devset photos blurred by each (a diagnostic of how much fine detail the classifier reads)")
     a = ap.parse_args(argv)
 
     import torch
@@ -160,6 +212,12 @@ def main(argv=None) -> int:
         conf = " ".join(f"{s}:{k}" for s, k in p["predicted"].items() if k)
         pt = np.mean([r["p_true"] for r in rows if r["species"] == sp]) if p["n"] else float("nan")
         print(f"  {sp:5s} n={p['n']:3d} acc={p['accuracy']:.0%} p(true)={pt:.3f}  -> {conf}")
+    if a.blur:
+        report["blur"] = blur_table(renders, [float(v) for v in a.blur.split(",") if v.strip()],
+                                    int(renders[0][3].shape[0]) if renders else 256)
+        for r in report["blur"]:
+            print(f"  blur {r['blur_sigma_px']:3.1f} px  {r['images']:24s} n={r['n']:3d} acc={r['accuracy']:.0%} "
+                  f"p(true)={r['mean_p_true']:.3f}")
     if a.json:
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(a.json).with_suffix(".tmp")

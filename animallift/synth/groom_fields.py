@@ -158,17 +158,19 @@ def comb_field(template, vertices=None, droop: float = 0.35, normals=None) -> np
 # ---------------------------------------------------------------------- mane region
 @lru_cache(maxsize=4)
 def mane_weight(template) -> np.ndarray:
-    """float32 [N] in [0,1]: where a male lion's mane grows (neck, throat, chest, cheeks and crown behind the
-    eyes, shoulders fading out), soft-edged. Defined on the mean template; valid for every instance."""
+    """float32 [N] in [0,1]: where a male lion's mane grows (neck, throat, chest, the crown and cheeks from the
+    ears back, shoulders fading out), soft-edged. Defined on the mean template; valid for every instance."""
     v = template.vertices.astype(np.float64)
     parts = vertex_parts(template)
-    lm = _landmark_vertices(template)
-    eye_x = v[lm["eye_l"], 0]
+    ear_x = float(v[parts == PART_ID["ear"], 0].mean())
     w = np.zeros(len(v), dtype=np.float32)
     w[np.isin(parts, [PART_ID[p] for p in ("neck", "throat")])] = 1.0
     w[parts == PART_ID["chest"]] = 0.85
     face = np.isin(parts, [PART_ID["face"], PART_ID["jaw"], PART_ID["ear"]])
-    behind = np.clip((eye_x - 0.02 - v[:, 0]) / 0.05, 0.0, 1.0)  # the ruff frames the face behind the eyes
+    # the mane frames the face from the ears back: forehead, eyes, cheeks and muzzle keep the short coat (a
+    # lion's face is short-haired). It started 2 cm behind the eyes, and since the eyes moved forward (issue 14)
+    # that buried the whole cranium, so only a snout stuck out of the ruff (renders read as capybaras)
+    behind = np.clip((ear_x + 0.02 - v[:, 0]) / 0.04, 0.0, 1.0)
     w[face] = np.maximum(w[face], behind[face])
     shoulder_x = v[parts == PART_ID["neck"], 0].min()
     torso = np.isin(parts, [PART_ID[p] for p in ("back", "flank")])
