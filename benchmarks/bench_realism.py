@@ -80,7 +80,10 @@ def classify(rgb_u8: np.ndarray, box=None):
     return scores, mass, int(np.argmax(probs))
 
 
-def _photo_panels(res: int) -> list[tuple[str, np.ndarray]]:
+def _devset_photos(res: int, frame: str) -> list[tuple[str, np.ndarray]]:
+    """(species, float32 [res,res,3]) of every devset photo that loads; ``frame`` "crop": the centred square
+    (the sheet's panels), "pad": the whole frame on a grey square canvas (what the classifier sees in the
+    blur table, aspect kept)."""
     from animallift.imaging import load_image
     from animallift.synth.datagen_sheet import resize
 
@@ -91,28 +94,15 @@ def _photo_panels(res: int) -> list[tuple[str, np.ndarray]]:
         except Exception:
             continue
         h, w = img.shape[:2]
-        s = min(h, w)
-        img = img[(h - s) // 2:(h - s) // 2 + s, (w - s) // 2:(w - s) // 2 + s]
+        if frame == "crop":
+            s = min(h, w)
+            img = img[(h - s) // 2:(h - s) // 2 + s, (w - s) // 2:(w - s) // 2 + s]
+        else:
+            s = max(h, w)
+            pad = np.full((s, s, 3), 0.5, np.float32)
+            pad[(s - h) // 2:(s - h) // 2 + h, (s - w) // 2:(s - w) // 2 + w] = img
+            img = pad
         out.append((p.name.split("_")[0], resize(img, res)))
-    return out
-
-
-def _photo_items(res: int) -> list[tuple[str, np.ndarray]]:
-    """(species, float32 [s,s,3]) of every devset photo, whole frame, long side resized to ``res`` (no crop)."""
-    from animallift.imaging import load_image
-    from animallift.synth.datagen_sheet import resize
-
-    out = []
-    for p in sorted(PHOTOS.glob("*.jp*g")) + sorted(PHOTOS.glob("*.png")):
-        try:
-            img = np.asarray(load_image(p).rgb, np.float32)
-        except Exception:
-            continue
-        h, w = img.shape[:2]
-        s = max(h, w)
-        pad = np.full((s, s, 3), 0.5, np.float32)  # square canvas so one resize keeps the aspect
-        pad[(s - h) // 2:(s - h) // 2 + h, (s - w) // 2:(s - w) // 2 + w] = img
-        out.append((p.name.split("_")[0], resize(pad, res)))
     return out
 
 
@@ -124,7 +114,7 @@ def blur_table(renders, sigmas: list[float], res: int) -> list[dict]:
     from animallift.canon.morphology import SPECIES
 
     groups = {"renders": [(x[1], x[3].astype(np.float32) / 255.0) for x in renders]}
-    photos = _photo_items(res)
+    photos = _devset_photos(res, "pad")
     if photos:
         groups["devset photos"] = photos
         groups["devset photos, non-dog"] = [x for x in photos if x[0] != "dog"]
@@ -149,7 +139,7 @@ def write_sheet(path: Path, renders, species_order, per_species: int, res: int, 
 
     photo_rows = {}
     if photos:
-        for sp, img in _photo_panels(res):
+        for sp, img in _devset_photos(res, "crop"):
             photo_rows.setdefault(sp, []).append(img)
     cols = per_species + (max((len(v) for v in photo_rows.values()), default=0) if photos else 0)
     sheet = np.ones((len(species_order) * res, cols * res, 3), np.float32)
