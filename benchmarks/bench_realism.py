@@ -36,7 +36,7 @@ PHOTOS = ROOT.parent / "shared" / "photos"
 
 def _render_range(args) -> list[tuple[int, str, str, np.ndarray, float]]:
     """Worker: render samples ``indices`` of the build (seed); returns (index, species, breed, rgb uint8, cpu s,
-    animal box x0, y0, x1, y1 of the render's mask)."""
+    animal box x0, y0, x1, y1 of the render's mask, pose name, camera framing)."""
     indices, seed = args
     import torch
 
@@ -53,7 +53,9 @@ def _render_range(args) -> list[tuple[int, str, str, np.ndarray, float]]:
         s = build_sample(i, sample_seed(seed, i), cfg, split_map, parts)
         ys, xs = np.nonzero(np.asarray(s["mask"]) > 127)
         box = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1) if len(xs) else None
-        out.append((i, s["meta"]["species"], s["meta"]["breed"], s["image"], time.process_time() - t0, box))
+        meta = s["meta"]
+        out.append((i, meta["species"], meta["breed"], s["image"], time.process_time() - t0, box,
+                    meta["pose_name"], meta["camera"].get("framing", "full")))
     return out
 
 
@@ -78,6 +80,16 @@ def classify(rgb_u8: np.ndarray, box=None):
     probs = imagenet_probabilities(rgb_u8.astype(np.float32) / 255.0, crop_box=crop)
     scores, mass = species_scores(probs)
     return scores, mass, int(np.argmax(probs))
+
+
+def group_accuracy(rows: list[dict], key: str) -> dict[str, dict]:
+    """Species accuracy and mean p(true) of the report rows grouped by ``key`` (e.g. "pose", "framing"): which
+    poses and shots the classifier disbelieves, sorted by group name."""
+    groups: dict[str, list[dict]] = {}
+    for r in rows:
+        groups.setdefault(str(r[key]), []).append(r)
+    return {k: {"n": len(v), "accuracy": float(np.mean([r["predicted"] == r["species"] for r in v])),
+                "mean_p_true": float(np.mean([r["p_true"] for r in v]))} for k, v in sorted(groups.items())}
 
 
 def _devset_photos(res: int, frame: str) -> list[tuple[str, np.ndarray]]:
@@ -179,10 +191,11 @@ def main(argv=None) -> int:
     renders = render_samples(a.n, a.seed, a.workers)
     t_render = time.perf_counter() - t0
     rows = []
-    for i, sp, breed, rgb, cpu, box in renders:
+    for i, sp, breed, rgb, cpu, box, pose, framing in renders:
         scores, mass, top = classify(rgb, box if a.crop else None)
         rows.append({"index": i, "species": sp, "breed": breed, "predicted": SPECIES[int(np.argmax(scores))],
-                     "p_true": float(scores[SPECIES.index(sp)]), "mass": mass, "top_class": top, "cpu_s": cpu})
+                     "p_true": float(scores[SPECIES.index(sp)]), "mass": mass, "top_class": top, "cpu_s": cpu,
+                     "pose": pose, "framing": framing})
     right = [r["predicted"] == r["species"] for r in rows]
     per = {}
     for sp in SPECIES:
@@ -193,7 +206,8 @@ def main(argv=None) -> int:
               "mean_mass": float(np.mean([r["mass"] for r in rows])),
               "mean_p_true": float(np.mean([r["p_true"] for r in rows])),
               "cpu_s_per_sample": float(np.mean([r["cpu_s"] for r in rows])),
-              "wall_s_render": t_render, "rows": rows}
+              "wall_s_render": t_render, "by_pose": group_accuracy(rows, "pose"),
+              "by_framing": group_accuracy(rows, "framing"), "rows": rows}
     print(f"species accuracy {report['accuracy']:.1%} on {a.n} renders (seed {a.seed}); "
           f"mean animal mass {report['mean_mass']:.2f}; mean p(true species) {report['mean_p_true']:.3f}; "
           f"CPU s/sample (build_sample) {report['cpu_s_per_sample']:.2f}{'; whole frame + mask crop' if a.crop else ''}")
@@ -202,6 +216,9 @@ def main(argv=None) -> int:
         conf = " ".join(f"{s}:{k}" for s, k in p["predicted"].items() if k)
         pt = np.mean([r["p_true"] for r in rows if r["species"] == sp]) if p["n"] else float("nan")
         print(f"  {sp:5s} n={p['n']:3d} acc={p['accuracy']:.0%} p(true)={pt:.3f}  -> {conf}")
+    for key in ("by_framing", "by_pose"):
+        print(f"  {key.replace('_', ' ')}: " + ", ".join(f"{k} {g['accuracy']:.0%} (n={g['n']})"
+                                                          for k, g in report[key].items()))
     if a.blur:
         report["blur"] = blur_table(renders, [float(v) for v in a.blur.split(",") if v.strip()],
                                     int(renders[0][3].shape[0]) if renders else 256)

@@ -1,4 +1,5 @@
-"""bench_realism's blur diagnostic: renders and devset photos, one row per group and blur sigma."""
+"""bench_realism: the blur diagnostic (renders and devset photos, one row per group and blur sigma) and the
+accuracy by pose and framing."""
 import importlib.util
 from pathlib import Path
 
@@ -43,3 +44,14 @@ def test_blur_table_without_devset_has_render_rows_only(tmp_path, monkeypatch):
     render = np.full((32, 32, 3), 128, np.uint8)
     table = bench.blur_table([(0, "cat", "tabby", render, 0.0, None)], [2.0], 32)
     assert [r["images"] for r in table] == ["renders", "renders"]
+
+
+def test_group_accuracy_by_pose():
+    bench = _bench()
+    rows = [{"species": "cat", "predicted": "cat", "p_true": 0.9, "pose": "stand"},
+            {"species": "cat", "predicted": "dog", "p_true": 0.1, "pose": "stand"},
+            {"species": "lion", "predicted": "dog", "p_true": 0.2, "pose": "lie_sternal"}]
+    g = bench.group_accuracy(rows, "pose")
+    assert list(g) == ["lie_sternal", "stand"]
+    assert g["stand"] == {"n": 2, "accuracy": 0.5, "mean_p_true": 0.5}
+    assert g["lie_sternal"]["accuracy"] == 0.0 and g["lie_sternal"]["n"] == 1
