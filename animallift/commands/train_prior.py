@@ -22,6 +22,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--batch-size", type=int, default=64, help="batch size (default 64)")
     p.add_argument("--lr", type=float, default=1e-3, help="peak learning rate, warm-up then cosine decay (default 1e-3)")
     p.add_argument("--seed", type=int, default=0, help="seed of the batches and prior replacement (default 0)")
+    p.add_argument("--no-feature", action="store_true",
+                   help="the head reads the readings only, not the v1 geometry head's pooled image feature (on "
+                        "real photos that feature is off the renders' distribution; MODEL.md)")
+    p.add_argument("--gt-prior-share", type=float, default=0.3,
+                   help="share of training rows whose reading becomes a sure one of the right animal (default 0.3)")
+    p.add_argument("--wrong-prior-share", type=float, default=0.1,
+                   help="share of training rows whose reading becomes a sure one of a wrong animal (default 0.1)")
     p.add_argument("--features-only", action="store_true", help="build the feature cache and stop")
     p.add_argument("--no-progress", action="store_true", help="no progress output")
     p.set_defaults(func=run)
@@ -35,10 +42,15 @@ def run(args: argparse.Namespace) -> int:
         v = getattr(args, name)
         if v is not None and v < 1:
             raise InputError(f"--{name.replace('_', '-')} must be at least 1, got {v}")
+    shares = (args.gt_prior_share, args.wrong_prior_share)
+    if min(shares) < 0.0 or sum(shares) > 1.0:
+        raise InputError(f"--gt-prior-share and --wrong-prior-share must be at least 0 and sum to at most 1, got "
+                         f"{shares[0]} and {shares[1]}")
     opts = PriorTrainOptions(data=list(args.data), out=args.out, pipeline=args.pipeline,
                              train_limit=args.train_limit, val_limit=args.val_limit, steps=args.steps,
                              batch_size=args.batch_size, lr=args.lr, seed=args.seed,
-                             progress=not args.no_progress)
+                             use_feature=not args.no_feature, gt_prior_share=args.gt_prior_share,
+                             wrong_prior_share=args.wrong_prior_share, progress=not args.no_progress)
     if args.features_only:
         from animallift.evaluate.data import EvalDataset
 

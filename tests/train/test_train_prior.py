@@ -92,3 +92,25 @@ def test_feature_cache_key_follows_the_network(tmp_path):
         path.write_text(yaml.safe_dump(data, sort_keys=False))
         keys.append(_pipeline_digest(path))
     assert keys[0] == keys[1] != keys[2]
+
+
+def test_cli_options_reach_the_training(tmp_path, tiny):
+    from animallift.cli import main
+
+    run = tmp_path / "run"
+    assert main(["train-prior", "--data", str(tiny), "--out", str(run), "--steps", "3", "--batch-size", "4",
+                 "--no-feature", "--gt-prior-share", "0.5", "--wrong-prior-share", "0", "--no-progress"]) == 0
+    opts = json.loads((run / "summary.json").read_text())["options"]
+    assert (opts["use_feature"], opts["gt_prior_share"], opts["wrong_prior_share"]) == (False, 0.5, 0.0)
+    cfg = json.loads((run / "final" / "config.json").read_text())
+    assert cfg.get("use_feature", cfg.get("config", {}).get("use_feature")) is False
+
+
+def test_cli_refuses_shares_over_one(tmp_path, tiny, capsys):
+    from animallift.cli import main
+
+    run = tmp_path / "run"
+    assert main(["train-prior", "--data", str(tiny), "--out", str(run), "--gt-prior-share", "0.8",
+                 "--wrong-prior-share", "0.4", "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--wrong-prior-share" in err[0] and not run.exists()
