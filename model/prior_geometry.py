@@ -37,6 +37,9 @@ class PriorGeometryConfig:
     """dropout on the pooled feature alone: it is the input that overfits the training breeds"""
     use_feature: bool = True
     """read the pooled feature at all (False: only the low-dimensional readings and shapes)"""
+    use_head: bool = True
+    """read the v1 head's species and shape at all (False: the recognizer's reading alone, and β_head is the
+    training mean: on real photos the v1 head's outputs are off the renders' distribution, MODEL.md)"""
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -75,6 +78,10 @@ class PriorGeometryHead(nn.Module):
         return (coeffs - self.coeff_mean) / self.coeff_std
 
     def forward(self, x: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        x = dict(x)
+        if not self.cfg.use_head:  # the recognizer alone: no v1 species, and the training mean for its shape
+            x["head_probs"] = torch.zeros_like(x["head_probs"])
+            x["head_coeffs"] = self.coeff_mean.expand_as(x["breed_coeffs"])
         breed, head = self.normalise(x["breed_coeffs"]), self.normalise(x["head_coeffs"])
         feats = [self.feature_drop(self.feature_norm(x["pooled"]))] if self.cfg.use_feature else []
         h = self.trunk(torch.cat([*feats, *(x[k] for k in SCALAR_INPUTS), breed, head, breed - head], dim=-1))

@@ -25,6 +25,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-feature", action="store_true",
                    help="the head reads the readings only, not the v1 geometry head's pooled image feature (on "
                         "real photos that feature is off the renders' distribution; MODEL.md)")
+    p.add_argument("--recognizer-only", action="store_true",
+                   help="the head reads the recognizer's reading alone: neither the v1 head's pooled feature nor "
+                        "its species and shape (implies --no-feature)")
     p.add_argument("--gt-prior-share", type=float, default=0.3,
                    help="share of training rows whose reading becomes a sure one of the right animal (default 0.3)")
     p.add_argument("--wrong-prior-share", type=float, default=0.1,
@@ -49,7 +52,8 @@ def run(args: argparse.Namespace) -> int:
     opts = PriorTrainOptions(data=list(args.data), out=args.out, pipeline=args.pipeline,
                              train_limit=args.train_limit, val_limit=args.val_limit, steps=args.steps,
                              batch_size=args.batch_size, lr=args.lr, seed=args.seed,
-                             use_feature=not args.no_feature, gt_prior_share=args.gt_prior_share,
+                             use_feature=not (args.no_feature or args.recognizer_only),
+                             use_head=not args.recognizer_only, gt_prior_share=args.gt_prior_share,
                              wrong_prior_share=args.wrong_prior_share, progress=not args.no_progress)
     if args.features_only:
         from animallift.evaluate.data import EvalDataset

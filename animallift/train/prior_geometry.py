@@ -52,6 +52,8 @@ class PriorTrainOptions:
     dropout: float = 0.1
     feature_dropout: float = 0.2
     use_feature: bool = True
+    use_head: bool = True
+    """read the v1 head's species and shape (False with use_feature False: the recognizer's reading alone)"""
     gt_prior_share: float = 0.3
     """training rows whose reading is replaced by a sure one of the right animal (GT coefficients + noise)"""
     wrong_prior_share: float = 0.1
@@ -227,7 +229,7 @@ def train_prior(opts: PriorTrainOptions, features: dict[str, dict[str, np.ndarra
     dirs = torch.from_numpy(template.shape_dirs.astype(np.float32))
     cfg = PriorGeometryConfig(feature_dim=tr["pooled"].shape[1], keys=tr["target"].shape[1], hidden=opts.hidden,
                               dropout=opts.dropout, feature_dropout=opts.feature_dropout,
-                              use_feature=opts.use_feature)
+                              use_feature=opts.use_feature, use_head=opts.use_head)
     head = PriorGeometryHead(cfg)
     head.set_coefficient_stats(torch.from_numpy(mean), torch.from_numpy(np.where(learned, std, 1.0)),
                                torch.from_numpy(learned))

@@ -28,6 +28,26 @@ def test_untrained_head_is_the_confidence_rule():
     assert torch.allclose(out, c * x["breed_coeffs"] + (1 - c) * x["head_coeffs"], atol=1e-5)
 
 
+def test_recognizer_only_head_ignores_the_v1_head():
+    torch.manual_seed(0)
+    head = PriorGeometryHead(PriorGeometryConfig(feature_dim=D, keys=K, use_feature=False, use_head=False)).eval()
+    mean = torch.randn(K)
+    head.set_coefficient_stats(mean, torch.rand(K) + 0.5, torch.ones(K))
+    with torch.no_grad():  # a trained-looking trunk, so the inputs reach the output
+        for m in head.modules():
+            if isinstance(m, torch.nn.Linear):
+                m.weight.normal_(0, 0.3)
+    x = _inputs(4, np.random.default_rng(2))
+    other = dict(x, head_probs=torch.rand(4, 6), head_coeffs=torch.randn(4, K), pooled=torch.randn(4, D))
+    assert torch.equal(head(x)[0], head(other)[0])
+    assert not torch.equal(head(x)[0], head(dict(x, breed_coeffs=torch.randn(4, K)))[0])
+    # untrained, the gate is the confidence and the v1 shape is the training mean: c · breed + (1 − c) · mean
+    fresh = PriorGeometryHead(PriorGeometryConfig(feature_dim=D, keys=K, use_head=False)).eval()
+    fresh.set_coefficient_stats(mean, torch.ones(K), torch.ones(K))
+    c = x["confidence"]
+    assert torch.allclose(fresh(x)[0], c * x["breed_coeffs"] + (1 - c) * mean, atol=1e-5)
+
+
 def test_head_learns_to_ignore_a_wrong_prior_and_round_trips(tmp_path):
     torch.manual_seed(0)
     rng = np.random.default_rng(1)

@@ -114,3 +114,13 @@ def test_cli_refuses_shares_over_one(tmp_path, tiny, capsys):
                  "--wrong-prior-share", "0.4", "--no-progress"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--wrong-prior-share" in err[0] and not run.exists()
+
+
+def test_recognizer_only_flag(tmp_path, tiny):
+    from animallift.cli import main
+
+    run = tmp_path / "run"
+    assert main(["train-prior", "--data", str(tiny), "--out", str(run), "--steps", "3", "--batch-size", "4",
+                 "--recognizer-only", "--no-progress"]) == 0
+    cfg = json.loads((run / "final" / "config.json").read_text())
+    assert cfg["use_head"] is False and cfg["use_feature"] is False
