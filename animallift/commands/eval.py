@@ -87,6 +87,10 @@ def _load_template():
 def run(args) -> int:
     from animallift.evaluate import report
 
+    if args.out is not None:  # before minutes of evaluation: a folder of the user's is refused now
+        from animallift.folders import claim_folder
+
+        claim_folder(args.out, "pipeline eval", what="the report")
     template = _load_template()
     unavailable: dict[str, str] = {}
     if args.photos is not None:

@@ -71,8 +71,9 @@ def run(args) -> int:
         raise InputError(f"unknown --breed {args.breed!r}; choose one of {choices}")
     if args.res < 16 or args.res & (args.res - 1):
         raise InputError(f"--res must be a power of two ≥ 16, got {args.res}")
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
+    from animallift.folders import claim_folder
+
+    out: Path = claim_folder(args.out, "pipeline template", legacy=("template.usdc",), what="the template export")
     t = load_template()
     if args.species:
         s = sample(args.species, np.random.default_rng(args.seed), breed=args.breed, template=t)

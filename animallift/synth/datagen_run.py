@@ -163,8 +163,10 @@ def run_datagen(out_dir, n: int, cfg: DatagenConfig = DatagenConfig(), workers: 
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 0:
         raise InputError(f"--workers must be >= 0, got {workers}")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    from animallift.folders import claim_folder
+
+    # a folder of the user's would lose files: samples/ ids without meta.json count as leftovers of a killed build
+    out = claim_folder(out_dir, "pipeline datagen", legacy=("dataset.json",), what="the dataset build")
     lock = io.acquire_lock(out)
     t0 = time.perf_counter()
     try:

@@ -30,6 +30,7 @@ from animallift.train.dataset import AnimalDataset
 from animallift.train.feature_cache import cache_key, cached_tokens, encode_split, load_head_targets
 from animallift.train.logs import LossLog
 from animallift.train.optim import StagePlan
+from animallift.folders import claim_folder
 from animallift.train.spec import TargetSpec
 
 HEADS = ("geometry", "fur")
@@ -192,10 +193,9 @@ def train_heads(opts: HeadTrainOptions, template=None) -> dict:
     init = Path(opts.init)
     if not (init / "model.safetensors").is_file():
         raise InputError(f"{init} holds no model.safetensors; pass --init DIR of a `pipeline train` checkpoint")
-    run = Path(opts.out)
+    run = claim_folder(opts.out, "pipeline train-heads", legacy=("feature_cache",))
     if (run / "final").exists():
         raise InputError(f"{run} already holds a finished head run; pick a new --out")
-    run.mkdir(parents=True, exist_ok=True)
     device = torch.device(opts.device or ("cuda" if torch.cuda.is_available() else "cpu"))
     model = load_checkpoint(init, template)
     fresh: list[str] = []

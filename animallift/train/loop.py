@@ -32,6 +32,7 @@ from animallift.train.checkpoints import latest_checkpoint, publish_final, save_
 from animallift.train.dataset import AnimalDataset
 from animallift.train.logs import LossLog
 from animallift.train.optim import StagePlan, apply_lr, make_optimizer, plan_from_config, trainable_mask
+from animallift.folders import claim_folder
 from animallift.train.spec import TargetSpec
 from animallift.train.state import load_optimizer_state, read_train_state, set_rng_state
 from animallift.train.stream import SampleStream, stream_loader
@@ -164,8 +165,7 @@ def train(opts: TrainOptions, template=None) -> dict:
     from tqdm import tqdm
 
     info = distributed.setup(opts.device)
-    run = Path(opts.out)
-    run.mkdir(parents=True, exist_ok=True)
+    run = claim_folder(opts.out, "pipeline train", legacy=("latest.json",))
     if template is None:
         from animallift.canon.template import load_template
 

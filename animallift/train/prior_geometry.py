@@ -32,6 +32,7 @@ import numpy as np
 from animallift.canon.morphology import SPECIES
 from animallift.errors import InputError
 from animallift.recognize.shape_prior import PRIOR_INPUTS
+from animallift.folders import claim_folder
 
 FEATURE_VERSION = "1"
 
@@ -207,7 +208,7 @@ def train_prior(opts: PriorTrainOptions, features: dict[str, dict[str, np.ndarra
 
     torch.manual_seed(opts.seed)
     rng = np.random.default_rng(opts.seed)
-    opts.out.mkdir(parents=True, exist_ok=True)
+    claim_folder(opts.out, "pipeline train-prior")
     t0 = time.time()
     from animallift.evaluate.data import EvalDataset
 

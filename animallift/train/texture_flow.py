@@ -38,6 +38,7 @@ import torch
 
 from animallift.errors import InputError
 from animallift.train._io import atomic_write_json, read_json
+from animallift.folders import claim_folder
 
 PHASES = ("ae", "context", "flow")
 CACHE_FORMAT = "animallift-texture-cache-1"
@@ -439,7 +440,7 @@ def train_texture(opts: TextureTrainOptions, template=None) -> dict:
     val_ds = _split(opts.data, "val", template, opts.val_limit)
     if "flow" in opts.phases and "ae" not in opts.phases and latest_checkpoint(opts.out / "ae") is None:
         raise InputError(f"{opts.out}/ae has no AE checkpoint; run the ae phase first (--phases ae)")
-    opts.out.mkdir(parents=True, exist_ok=True)  # only once the inputs are known to be good
+    claim_folder(opts.out, "pipeline train-texture", legacy=("ae/latest.json",))  # once the inputs are good
     summary_path = opts.out / "summary.json"
     summary = read_json(summary_path, "summary") if summary_path.is_file() else {}
     summary["options"] = {k: (str(v) if isinstance(v, Path) else v) for k, v in dataclasses.asdict(opts).items()}

@@ -22,3 +22,17 @@ def test_template_command_rejects_bad_species(tmp_path, capsys):
     assert main(["template", "--out", str(tmp_path), "--species", "horse"]) == 2
     err = capsys.readouterr().err
     assert "unknown --species 'horse'" in err and "dog" in err
+
+
+def test_template_command_leaves_a_users_folder_alone(tmp_path, capsys):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "template.obj").write_text("the user's own model")
+    assert main(["template", "--out", str(mine), "--res", "64"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "did not write (template.obj)" in err[0] and "new or empty folder" in err[0]
+    assert [p.name for p in mine.iterdir()] == ["template.obj"]
+    assert (mine / "template.obj").read_text() == "the user's own model"
+    out = tmp_path / "t"  # its own folder is rewritten
+    assert main(["template", "--out", str(out), "--res", "64"]) == 0
+    assert main(["template", "--out", str(out), "--res", "64", "--species", "fox"]) == 0

@@ -32,6 +32,18 @@ def dataset(tmp_path, tmpl, monkeypatch):
     return write_tiny_dataset(tmp_path / "data", tmpl)
 
 
+def test_eval_out_refuses_a_users_folder_before_evaluating(dataset, tmp_path, capsys):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "results.json").write_text("the user's own results")
+    assert main(["eval", "--data", str(dataset), "--split", "test", "--no-render", "--quiet", "--out", str(mine),
+                 "--baselines-only"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "did not write (results.json)" in err[0]
+    assert [p.name for p in mine.iterdir()] == ["results.json"]
+    assert (mine / "results.json").read_text() == "the user's own results"
+
+
 def _rows(out: str) -> dict[str, dict]:
     return {r["method"]: r for r in json.loads(out)["rows"] if r["condition"] == "clean"}
 

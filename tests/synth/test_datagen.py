@@ -229,9 +229,23 @@ def test_settings_mismatch_is_refused(tmp_path):
 
 
 def test_live_lock_is_refused(tmp_path):
+    from animallift.folders import claim_folder
+
+    claim_folder(tmp_path, "pipeline datagen")  # a build in progress: it claimed the folder, then took the lock
     (tmp_path / ".datagen.lock").write_text(str(os.getpid()))
     with pytest.raises(InputError, match="another datagen"):
         run_datagen(tmp_path, 1, CFG, workers=0, parts=fake_parts(), progress=False)
+
+
+def test_a_users_folder_is_refused_and_untouched(tmp_path):
+    """Without the claim, samples/000001 (no meta.json) would be removed as a killed build's leftover."""
+    mine = tmp_path / "mine"
+    (mine / "samples" / "000001").mkdir(parents=True)
+    (mine / "samples" / "000001" / "photo.jpg").write_bytes(b"the user's photo")
+    with pytest.raises(InputError, match=r"did not write \(samples\).*new or empty folder"):
+        run_datagen(mine, 2, CFG, workers=0, parts=fake_parts(), progress=False)
+    assert sorted(p.relative_to(mine).as_posix() for p in mine.rglob("*")) == [
+        "samples", "samples/000001", "samples/000001/photo.jpg"]
 
 
 def test_breed_split_is_disjoint_and_deterministic():

@@ -1,0 +1,57 @@
+"""claim_folder: a command claims a new or empty --out (or its own earlier output folder) and refuses a folder of
+the user's before writing or deleting anything."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from animallift.errors import InputError
+from animallift.folders import FOLDER_MARKER, claim_folder
+
+
+def _tree(d: Path) -> dict[str, bytes]:
+    return {p.relative_to(d).as_posix(): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
+
+
+def _users_folder(tmp_path: Path) -> Path:
+    d = tmp_path / "project"
+    (d / "final").mkdir(parents=True)
+    (d / "final" / "shot_010.exr").write_bytes(b"the user's render")
+    (d / "notes.txt").write_text("mine")
+    return d
+
+
+def test_new_and_empty_folders_are_claimed_and_reused_by_the_same_command(tmp_path):
+    run = claim_folder(tmp_path / "a" / "run", "pipeline train")
+    assert json.loads((run / FOLDER_MARKER).read_text()) == {"command": "pipeline train", "format": "animallift-folder"}
+    (run / "losses.jsonl").write_text("{}\n")
+    assert claim_folder(run, "pipeline train") == run  # resume: the marker says it is ours
+    (tmp_path / "empty").mkdir()
+    assert (claim_folder(tmp_path / "empty", "pipeline train-prior") / FOLDER_MARKER).is_file()
+
+
+def test_a_users_folder_is_refused_and_left_exactly_as_it_was(tmp_path):
+    d = _users_folder(tmp_path)
+    before = _tree(d)
+    with pytest.raises(InputError, match=r"did not write \(final, notes.txt\).*new or empty folder"):
+        claim_folder(d, "pipeline train", legacy=("latest.json",))
+    assert _tree(d) == before and not (d / FOLDER_MARKER).exists()
+
+
+def test_another_commands_run_folder_and_a_file_are_refused(tmp_path):
+    run = claim_folder(tmp_path / "run", "pipeline train-texture")
+    with pytest.raises(InputError, match="is the output folder of `pipeline train-texture`, not of `pipeline train-prior`"):
+        claim_folder(run, "pipeline train-prior")
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(InputError, match="is not a folder"):
+        claim_folder(tmp_path / "file", "pipeline train")
+
+
+def test_a_run_folder_from_before_the_marker_is_recognised(tmp_path):
+    run = tmp_path / "old"
+    (run / "checkpoints" / "step_0000004").mkdir(parents=True)
+    (run / "latest.json").write_text(json.dumps({"step": 4, "stage": "ae", "path": "checkpoints/step_0000004"}))
+    assert claim_folder(run, "pipeline train", legacy=("latest.json",)) == run
+    assert (run / FOLDER_MARKER).is_file() and (run / "latest.json").is_file()
