@@ -42,6 +42,30 @@ def default_out(asset_dir: str | Path, suffix: str) -> Path:
     return d.parent / f"{d.name}_{suffix}"
 
 
+def _is_derived_dir(d: Path) -> bool:
+    import json
+
+    try:
+        data = json.loads((d / "provenance.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return isinstance(data, dict) and isinstance(data.get("source"), str)
+
+
+def check_derived_destination(out: Path) -> None:
+    """InputError unless ``out`` is free, empty, or a derived dir written before (its provenance.json): writing
+    replaces animal.usdc, textures/, asset.json and provenance.json there, and a folder of the user's (or a
+    `pipeline run` output, whose report.json would then describe another asset) must not lose them."""
+    if out.is_symlink() or (out.exists() and not out.is_dir()):
+        raise InputError(f"-o {out} exists and is not a folder; give a new -o OUT_DIR")
+    if not out.is_dir() or not any(out.iterdir()) or _is_derived_dir(out):
+        return
+    names = sorted(p.name for p in out.iterdir())
+    shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+    raise InputError(f"-o {out} already holds files this command did not write ({shown}); give a new or empty "
+                     f"-o OUT_DIR")
+
+
 def write_asset_dir(asset, out_dir: str | Path, *, source_dir: str | Path, provenance: dict, texture=None,
                     clips=None, copy_preview: bool = False) -> Path:
     """Write ``asset`` (an :class:`~animallift.usd.read.AnimalAsset`) as a new asset dir; returns the layer path.
@@ -55,6 +79,7 @@ def write_asset_dir(asset, out_dir: str | Path, *, source_dir: str | Path, prove
     src_dir = src if src.is_dir() else src.parent
     if out == src_dir:
         raise InputError(f"output dir '{out}' is the input asset dir; give another -o OUT_DIR (inputs are never modified)")
+    check_derived_destination(out)
     out.mkdir(parents=True, exist_ok=True)
     written = asset.with_root_skin().write(out / "animal.usdc", texture=texture, clips=clips)
     for name, wanted in (("asset.json", True), ("preview.png", copy_preview)):

@@ -1,6 +1,7 @@
 """`pipeline animate` and `pipeline pose`: new asset dirs whose USD animation skins body and fur together
 (usd-core's UsdSkel.BakeSkinning is the reference), inputs untouched, bad pose files rejected in one line."""
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -126,3 +127,23 @@ def test_pose_file_not_npz_or_pickled(tmp_path, asset_dir, cli):
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
     code, _, err = cli("pose", asset_dir, "--smal", tmp_path / "junk.npz")
     assert code == 2 and "not a readable .npz" in err
+
+
+def test_a_folder_of_the_users_is_never_written_into(tmp_path, asset_dir, cli):
+    """-o naming a folder that holds files of the user's (or another asset's) is refused in one line and left as it
+    was; a derived dir written before (its provenance.json) is rewritten in place."""
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "asset.json").write_text("the user's own notes")
+    before = snapshot(mine)
+    code, _, err = cli("animate", asset_dir, "--clip", "walk", "--seconds", "0.5", "-o", mine)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "new or empty -o OUT_DIR" in err
+    assert snapshot(mine) == before
+    other = tmp_path / "other_run"  # another photo's `pipeline run` output: its report.json would lie
+    shutil.copytree(asset_dir, other)
+    code, _, err = cli("animate", asset_dir, "--clip", "walk", "--seconds", "0.5", "-o", other)
+    assert code == 2 and "already holds files this command did not write" in err
+    again = tmp_path / "walk"
+    assert cli("animate", asset_dir, "--clip", "walk", "--seconds", "0.5", "-o", again)[0] == 0
+    assert cli("animate", asset_dir, "--clip", "trot", "--seconds", "0.5", "-o", again)[0] == 0
+    assert json.loads((again / "provenance.json").read_text())["clips"] == ["trot"]
