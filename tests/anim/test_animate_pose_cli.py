@@ -10,7 +10,7 @@ from pxr import Usd, UsdSkel
 from animallift.usd.skin_check import bake_and_measure
 from animallift.usd.validate import validate_asset
 
-from conftest import snapshot
+from asset_fixtures import snapshot
 
 
 def _check_follow(layer, frames):

@@ -7,7 +7,7 @@ from animallift.usd.edit import strand_mask, texture_part_mask
 from animallift.usd.read import read_asset
 from animallift.usd.validate import validate_asset
 
-from conftest import snapshot
+from asset_fixtures import snapshot
 
 
 @pytest.fixture(scope="module")

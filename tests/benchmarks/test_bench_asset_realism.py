@@ -4,7 +4,7 @@ import importlib.util
 import json
 from pathlib import Path
 
-from tests.anim.conftest import make_asset_dir
+from tests.anim.asset_fixtures import make_asset_dir
 
 ROOT = Path(__file__).resolve().parents[2]
 
