@@ -46,13 +46,19 @@ def _write_marker(path: Path, command: str) -> bool:
     return True
 
 
-def claim_folder(run: str | os.PathLike, command: str, legacy: tuple[str, ...] = (), what: str = "a run") -> Path:
-    """Make ``run`` this command's output folder, or raise InputError (nothing written, nothing deleted).
+def listing(folder: Path, most: int = 3) -> str:
+    """The first ``most`` names in ``folder`` (sorted) and how many more: for one-line refusals."""
+    names = sorted(p.name for p in folder.iterdir())
+    return ", ".join(names[:most]) + (f" and {len(names) - most} more" if len(names) > most else "")
 
-    ``command``: e.g. "pipeline train". ``legacy``: paths inside ``run`` that only this command writes, which
-    mark a run folder of it from before the marker. Safe to call from every process of a distributed run.
+
+def claim_folder(folder: str | os.PathLike, command: str, legacy: tuple[str, ...] = (), what: str = "a run") -> Path:
+    """Make ``folder`` this command's output folder, or raise InputError (nothing written, nothing deleted).
+
+    ``command``: e.g. "pipeline train". ``legacy``: paths inside ``folder`` that only this command writes, which
+    mark an output folder of it from before the marker. Safe to call from every process of a distributed run.
     """
-    run = Path(run)
+    run = Path(folder)
     if run.is_symlink() or (run.exists() and not run.is_dir()):
         raise InputError(f"--out {run} is not a folder; pass --out with a new folder")
     try:
@@ -67,10 +73,8 @@ def claim_folder(run: str | os.PathLike, command: str, legacy: tuple[str, ...] =
             return run
         whose = f"the output folder of `{owner}`" if owner else f"a folder with an unreadable {FOLDER_MARKER}"
         raise InputError(f"--out {run} is {whose}, not of `{command}`; pass --out with a new folder")
-    entries = [p.name for p in run.iterdir()]
-    if entries and not any((run / rel).exists() for rel in legacy):
-        shown = ", ".join(sorted(entries)[:3]) + (f" and {len(entries) - 3} more" if len(entries) > 3 else "")
-        raise InputError(f"--out {run} already holds files that `{command}` did not write ({shown}); {what} "
+    if any(run.iterdir()) and not any((run / rel).exists() for rel in legacy):
+        raise InputError(f"--out {run} already holds files that `{command}` did not write ({listing(run)}); {what} "
                          f"would replace files there, so pass --out with a new or empty folder")
     if not _write_marker(marker, command):  # another process of this run (or another command) was first
         for _ in range(50):  # it may still be writing the marker's one line

@@ -118,23 +118,15 @@ def summarise(rows: list[dict]) -> dict[str, dict]:
     return out
 
 
-def write_sheet(path: Path, images: list[tuple[str, np.ndarray]], columns: int = 5) -> None:
-    """Renders in a grid of ``columns``, each labelled with its caption (asset, renderer, prediction)."""
-    from PIL import Image, ImageDraw
-
+def write_sheet(path: Path, images: list[tuple[str, np.ndarray]], columns: int) -> None:
+    """The renders in a captioned grid (photo/sheet.make_sheet; the whole frame counts as the animal)."""
     from animallift.imaging import write_png
+    from animallift.photo.sheet import SheetItem, make_sheet
 
-    if not images:
-        return
-    side = images[0][1].shape[0]
-    rows = -(-len(images) // columns)
-    sheet = Image.new("RGB", (columns * side, rows * (side + 14)), "white")
-    draw = ImageDraw.Draw(sheet)
-    for k, (caption, rgb) in enumerate(images):
-        x, y = (k % columns) * side, (k // columns) * (side + 14)
-        sheet.paste(Image.fromarray(rgb).resize((side, side)), (x, y + 14))
-        draw.text((x + 2, y + 1), caption[: side // 6], fill=(0, 0, 0))
-    write_png(path, np.asarray(sheet))
+    items = [SheetItem(title=caption, rgb=rgb.astype(np.float32) / 255.0, mask=np.ones(rgb.shape[:2], np.float32))
+             for caption, rgb in images]
+    if items:
+        write_png(path, make_sheet(items, columns=columns, tile=images[0][1].shape[0]))
 
 
 def main(argv=None) -> int:

@@ -24,13 +24,13 @@ import numpy as np
 import torch
 
 from animallift.errors import InputError
+from animallift.folders import claim_folder
 from animallift.train._io import atomic_write_json
 from animallift.train.augment import Augmenter, config_from_model
 from animallift.train.dataset import AnimalDataset
 from animallift.train.feature_cache import cache_key, cached_tokens, encode_split, load_head_targets
 from animallift.train.logs import LossLog
 from animallift.train.optim import StagePlan
-from animallift.folders import claim_folder
 from animallift.train.spec import TargetSpec
 
 HEADS = ("geometry", "fur")

@@ -25,6 +25,7 @@ import numpy as np
 import torch
 
 from animallift.errors import InputError
+from animallift.folders import claim_folder
 from animallift.train import distributed
 from animallift.train._io import atomic_write_json
 from animallift.train.augment import Augmenter, config_from_model
@@ -32,7 +33,6 @@ from animallift.train.checkpoints import latest_checkpoint, publish_final, save_
 from animallift.train.dataset import AnimalDataset
 from animallift.train.logs import LossLog
 from animallift.train.optim import StagePlan, apply_lr, make_optimizer, plan_from_config, trainable_mask
-from animallift.folders import claim_folder
 from animallift.train.spec import TargetSpec
 from animallift.train.state import load_optimizer_state, read_train_state, set_rng_state
 from animallift.train.stream import SampleStream, stream_loader

@@ -31,8 +31,8 @@ import numpy as np
 
 from animallift.canon.morphology import SPECIES
 from animallift.errors import InputError
-from animallift.recognize.shape_prior import PRIOR_INPUTS
 from animallift.folders import claim_folder
+from animallift.recognize.shape_prior import PRIOR_INPUTS
 
 FEATURE_VERSION = "1"
 

@@ -37,8 +37,8 @@ import numpy as np
 import torch
 
 from animallift.errors import InputError
-from animallift.train._io import atomic_write_json, read_json
 from animallift.folders import claim_folder
+from animallift.train._io import atomic_write_json, read_json
 
 PHASES = ("ae", "context", "flow")
 CACHE_FORMAT = "animallift-texture-cache-1"

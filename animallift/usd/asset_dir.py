@@ -4,6 +4,7 @@ copied, provenance.json saying what was derived from what). A derived dir never 
 """
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -43,8 +44,6 @@ def default_out(asset_dir: str | Path, suffix: str) -> Path:
 
 
 def _is_derived_dir(d: Path) -> bool:
-    import json
-
     try:
         data = json.loads((d / "provenance.json").read_text())
     except (OSError, ValueError):
@@ -60,10 +59,10 @@ def check_derived_destination(out: Path) -> None:
         raise InputError(f"-o {out} exists and is not a folder; give a new -o OUT_DIR")
     if not out.is_dir() or not any(out.iterdir()) or _is_derived_dir(out):
         return
-    names = sorted(p.name for p in out.iterdir())
-    shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
-    raise InputError(f"-o {out} already holds files this command did not write ({shown}); give a new or empty "
-                     f"-o OUT_DIR")
+    from animallift.folders import listing
+
+    raise InputError(f"-o {out} already holds files this command did not write ({listing(out)}); give a new or "
+                     f"empty -o OUT_DIR")
 
 
 def write_asset_dir(asset, out_dir: str | Path, *, source_dir: str | Path, provenance: dict, texture=None,

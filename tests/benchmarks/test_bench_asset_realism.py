@@ -1,19 +1,13 @@
 """bench_asset_realism: every asset dir of a run folder rendered and classified, the species to name taken from a
 labels TSV when the photo is known, one line and exit 2 for a folder without assets or bad views."""
-import importlib.util
 import json
-from pathlib import Path
 
+from bench_loader import load_bench
 from tests.anim.asset_fixtures import make_asset_dir
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 def _bench():
-    spec = importlib.util.spec_from_file_location("bench_asset_realism", ROOT / "benchmarks" / "bench_asset_realism.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_bench("bench_asset_realism")
 
 
 def test_renders_and_scores_every_asset_per_renderer(tmp_path):

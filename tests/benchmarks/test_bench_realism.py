@@ -1,18 +1,12 @@
 """bench_realism: the blur diagnostic (renders and devset photos, one row per group and blur sigma) and the
 accuracy by pose and framing."""
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
+from bench_loader import load_bench
 
 
 def _bench():
-    spec = importlib.util.spec_from_file_location("bench_realism", ROOT / "benchmarks" / "bench_realism.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_bench("bench_realism")
 
 
 def test_blur_table_rows_per_group_and_sigma(tmp_path, monkeypatch):

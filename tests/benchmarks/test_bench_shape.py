@@ -1,16 +1,12 @@
 """bench_shape: the v1 configuration, the eval command it runs, and how it reads an eval --out folder."""
-import importlib.util
 import json
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from bench_loader import load_bench
 
 
 def _bench():
-    spec = importlib.util.spec_from_file_location("bench_shape", ROOT / "benchmarks" / "bench_shape.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_bench("bench_shape")
 
 
 def test_v1_is_the_heads_species_on_the_full_frame():
