@@ -24,6 +24,16 @@ half in shade does not turn grey. The chroma is lifted as light lifts it: a*, b*
 scaled by (L*' + 16) / (L* + 16) (CIELAB's cube-root law: more light scales X, Y, Z alike), so a brightened
 ginger stays ginger instead of taking the paler colours of the photo's brighter pixels (chest, highlights).
 
+3. **Lean on the breed where the photo cannot tell the hue.** The a*, b* curves are blended with the picked
+   recipe's own (the recognised breed's coat colour) by ``w = breed_prior · σ² / (σ² + C²)``, C the chroma of the
+   photo's median coat colour and σ = ``prior_chroma``; lightness stays the photo's. An error of δ in a*, b* —
+   the illuminant estimate's, the camera's white balance and tone curve, a tinted retouch — turns the hue of a
+   colour of chroma C by about δ / C radians: for a near-grey coat (a grizzly under a mauve cast: C 2–4, a pug in
+   blue shade) the photo says almost nothing about whether it is brown, grey or cream, and the breed says much;
+   for a saturated coat (C > 20: a red fox, a lion) the photo's hue is reliable and the weight falls under 0.1.
+   This is the shrinkage of a noisy measurement toward a prior (inverse-variance weighting, with the photo's
+   hue variance growing as 1 / C²).
+
 Which breeds' recipes are candidates: :mod:`animallift.coat.recipe_breeds`.
 """
 from __future__ import annotations
@@ -58,6 +68,11 @@ class PhotoCoatConfig:
     ``min_pixels``. None: keep every pixel."""
     coat_chroma: float = 8.0
     """chroma (C*ab) from which a pixel's hue counts (greys and near-greys of any hue are coat)."""
+    breed_prior: float = 0.5
+    """weight of the picked recipe's a*, b* curves for a photo coat of chroma 0 (module docstring, step 3); 0: the
+    photo's colours alone. Devset (issue 23): 0.4–0.6 give the same classes."""
+    prior_chroma: float = 8.0
+    """σ of the breed prior's fall-off with the photo's chroma (C*ab): the weight halves at C = σ."""
     illuminant: IlluminantConfig = IlluminantConfig()
     """colour constancy: the scene light estimated around the mask and the photo corrected to daylight before
     its colours are read (:mod:`animallift.photo.illuminant`)."""
@@ -91,6 +106,23 @@ def lit_curves(photo_curves: np.ndarray, lit_median: float) -> np.ndarray:
     out[:, 0] = np.interp(QUANTILES ** gamma, QUANTILES, photo_curves[:, 0])
     gain = (out[:, 0] + 16.0) / np.maximum(photo_curves[:, 0] + 16.0, 1e-6)
     out[:, 1:] = photo_curves[:, 1:] * gain[:, None]
+    return out
+
+
+def breed_prior_weight(photo_lab: np.ndarray, config: PhotoCoatConfig) -> float:
+    """The share of the breed recipe's a*, b* in the coat (module docstring, step 3) for the photo's coat pixels
+    ``photo_lab`` [M,3] CIELAB: ``breed_prior`` · σ² / (σ² + C²), C the chroma of their median colour."""
+    if config.breed_prior <= 0 or not len(photo_lab):
+        return 0.0
+    c = float(np.hypot(*np.median(photo_lab[:, 1:], axis=0)))
+    s2 = config.prior_chroma ** 2
+    return float(config.breed_prior * s2 / (s2 + c * c)) if s2 > 0 else 0.0
+
+
+def blend_breed_prior(curves: np.ndarray, recipe_curves: np.ndarray, weight: float) -> np.ndarray:
+    """Quantile curves [Q,3] with their a*, b* moved ``weight`` of the way to ``recipe_curves`` [Q,3]; L* kept."""
+    out = np.asarray(curves, np.float64).copy()
+    out[:, 1:] = (1.0 - weight) * out[:, 1:] + weight * np.asarray(recipe_curves, np.float64)[:, 1:]
     return out
 
 
@@ -130,10 +162,15 @@ def _breeds(species: str, breeds) -> tuple[str, ...]:
 def pick_recipe(template, species: str, photo_curves: np.ndarray, config: PhotoCoatConfig,
                 breeds: tuple[str, ...] | None = None) -> tuple[str, int]:
     """(recipe breed, seed) whose coat's quantile curves are nearest the photo's (L1 in CIELAB)."""
+    return _pick(template, species, photo_curves, config, breeds)[0]
+
+
+def _pick(template, species, photo_curves, config, breeds):
+    """((breed, seed), that candidate's quantile curves [Q,3]) of :func:`pick_recipe`."""
     ids, curves = _candidates(template, species, _breeds(species, breeds), config.candidates_per_breed,
                               config.seed)
-    cost = np.abs(curves - photo_curves[None]).sum(axis=(1, 2))
-    return ids[int(np.argmin(cost))]
+    best = int(np.argmin(np.abs(curves - photo_curves[None]).sum(axis=(1, 2))))
+    return ids[best], curves[best]
 
 
 def transfer(texture: np.ndarray, coat: np.ndarray, photo_curves: np.ndarray, chroma_keep: float) -> np.ndarray:
@@ -171,9 +208,11 @@ def photo_coat(template, species: str, rgb: np.ndarray, mask: np.ndarray,
         return tex, {**info, "recipe": breed, "recipe_seed": seed, "pattern": recipe["pattern"],
                      "transfer": False}
     curves = lit_curves(quantile_curves(pixels), config.lit_median)
-    breed, seed = pick_recipe(template, species, curves, config, breeds)
+    (breed, seed), own = _pick(template, species, curves, config, breeds)
+    prior = breed_prior_weight(pixels, config)
+    curves = blend_breed_prior(curves, own, prior)
     tex, recipe = coat_texture(template, species, breed, np.random.default_rng(seed), res=config.res)
     out = transfer(tex, _coat_texels(template, config.res), curves, config.chroma_keep)
     median = np.median(pixels, axis=0)
     return out, {**info, "recipe": breed, "recipe_seed": seed, "pattern": recipe["pattern"], "transfer": True,
-                 "photo_median_lab": [round(float(v), 2) for v in median]}
+                 "breed_prior_weight": round(prior, 4), "photo_median_lab": [round(float(v), 2) for v in median]}

@@ -51,3 +51,48 @@ def test_photo_coat_corrects_a_cast_before_reading_the_coat():
     _, fixed = photo_coat(t, "wolf", blue, mask, cfg)
     assert fixed["illuminant"]["corrected"] and not plain["illuminant"]["corrected"]
     assert plain["photo_median_lab"][2] < -8 and abs(fixed["photo_median_lab"][2]) < 3, (plain, fixed)
+
+
+def test_the_breed_prior_weighs_by_how_little_the_photo_says_of_the_hue():
+    from animallift.coat.photo_coat import breed_prior_weight
+
+    cfg = PhotoCoatConfig(breed_prior=0.5, prior_chroma=8.0)
+    grey = np.array([[40.0, 1.0, 1.0]] * 50)
+    half = np.array([[40.0, 8.0 * 0.6, 8.0 * 0.8]] * 50)                 # chroma 8 = σ
+    fox = np.array([[50.0, 25.0, 35.0]] * 50)
+    assert abs(breed_prior_weight(grey, cfg) - 0.5 * 64 / 66) < 1e-9
+    assert abs(breed_prior_weight(half, cfg) - 0.25) < 1e-9
+    assert breed_prior_weight(fox, cfg) < 0.05
+    assert breed_prior_weight(grey, PhotoCoatConfig(breed_prior=0.0)) == 0.0
+
+
+def test_a_near_grey_photo_takes_the_breed_hue_but_keeps_its_lightness():
+    """A mauve-grey animal (a* 3, b* -1: a brown bear under a tinted light) recognised as a brown bear: with the
+    prior its coat turns toward the recipe's brown (b* up), its lightness unchanged; a saturated ginger one barely
+    moves."""
+    from animallift.canon.template import load_template
+    from animallift.coat.photo_coat import photo_coat
+
+    t = load_template()
+    yy, xx = np.mgrid[0:120, 0:160]
+    mask = (((yy - 60) / 50.0) ** 2 + ((xx - 80) / 60.0) ** 2 < 1).astype(np.float32)
+    shade = 0.85 + 0.3 * (xx / 160.0)                                     # some lightness spread to rank
+    no_light = IlluminantConfig(method="none")
+
+    def coat(lab, prior):
+        rgb = np.full((120, 160, 3), 0.5, np.float32)
+        rgb[mask > 0] = lab_to_srgb(np.array(lab))
+        rgb = np.clip(rgb * shade[..., None], 0, 1).astype(np.float32)
+        cfg = PhotoCoatConfig(res=64, candidates_per_breed=1, illuminant=no_light, breed_prior=prior)
+        tex, info = photo_coat(t, "bear", rgb, mask, cfg, ("brown_bear",))
+        occ = t.uv_mask(64)
+        return np.median(srgb_to_lab(tex[occ].astype(np.float64)), axis=0), info
+
+    plain, p_info = coat([35.0, 3.0, -1.0], 0.0)
+    prior, info = coat([35.0, 3.0, -1.0], 0.5)
+    assert p_info["breed_prior_weight"] == 0.0 and info["breed_prior_weight"] > 0.4
+    assert prior[2] > plain[2] + 4, (plain, prior)                       # toward the recipe's brown
+    assert abs(prior[0] - plain[0]) < 1.5                                 # lightness is the photo's
+    g_plain, _ = coat([50.0, 25.0, 35.0], 0.0)
+    g_prior, g_info = coat([50.0, 25.0, 35.0], 0.5)
+    assert g_info["breed_prior_weight"] < 0.06 and np.abs(g_prior - g_plain).max() < 2.5, (g_plain, g_prior)

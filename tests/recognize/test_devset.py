@@ -67,13 +67,14 @@ def test_coat_colour_right_for_14_of_17_and_textures_differ(devset_run):
 
 
 def test_coat_exact_median_delta_e_and_the_wrong_species_warn(devset_run):
-    """Issue 23: the salient mask + colour constancy give 10/17 exact, median ΔE00 8.78 (before: 8/17, 12.9);
-    the two wrong species (spectacled bear, far black cat) come with a warning."""
+    """Issue 23: the salient mask + colour constancy + the breed prior on near-grey coats give 12/17 exact, 17/17
+    right-or-neighbour, median ΔE00 8.96 (before: 8/17, 12.9; without the breed prior 10/17, 8.78); the two
+    wrong species (spectacled bear, far black cat) come with a warning."""
     from animallift.photo.check import asset_coats
 
     out, _ = devset_run
     got = asset_coats(out, PHOTOS / "COATS.tsv")
-    assert got["exact"] >= 10 and got["passes"] >= 14 and got["median_de00"] <= 9.0, got
+    assert got["exact"] >= 12 and got["passes"] >= 14 and got["median_de00"] <= 9.0, got
     warned = {r["photo"] for r in got["rows"] if r["warnings"]}
     assert {"bear_02_spectacled_bear_sitting", "cat_02_black_cat_small_in_field"} <= warned, warned
     assert len(warned) <= 5, warned
