@@ -51,6 +51,7 @@ def main(args) -> int:
         print(f"  first action vs Blender's own USD import: max body difference {rep['importer_action_max_diff']:.2e} m")
     if args.render:
         print(f"  rendered frame {rep['render_frame']} to {args.render} in {rep['render_seconds']:.1f} s")
-    print(f"  textures packed into the .blend: {', '.join(rep.get('packed_images', [])) or 'none'}")
+    print(f"  textures packed into the .blend: {', '.join(rep.get('packed_images', [])) or 'none'}; view transform "
+          f"{rep.get('view_transform')} (the texture's colours as painted)")
     print(f"wrote {out} ({rep['seconds']:.1f} s in Blender)")
     return 0

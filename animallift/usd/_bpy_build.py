@@ -6,7 +6,8 @@ Steps: import the USD (armature, skinned body, textured material, hair curves) �
 (surface, UV map ``st``, ``rest_position``) with a Geometry Nodes modifier: Deform Curves on Surface on the
 guides + Interpolate Curves children at the job's child root UVs (sampled on the deformed body) → a Principled
 Hair BSDF coloured by the guides' ``displayColor`` → one Action per clip, keyed from UsdSkel's skeleton-space
-joint transforms → optional Cycles CPU render → save atomically. A JSON report says what was built.
+joint transforms → colour management that shows the albedo as painted (:func:`show_colours_as_painted`) →
+optional Cycles CPU render → save atomically. A JSON report says what was built.
 """
 import json
 import os
@@ -184,6 +185,21 @@ def _body_at(body, frame):
     return co.reshape(-1, 3)
 
 
+def show_colours_as_painted(scene):
+    """View transform "Standard", no look, exposure 0, gamma 1 on an sRGB display: the identity from the sRGB
+    albedo to the screen, as in our preview.png. Blender's default (AgX since 4.0, Filmic before) is a tone curve
+    for HDR renders; it shows an sRGB texture darker and greyer (the lying lion's texture, median sRGB 226,163,119,
+    appears as 189,153,127: ΔE00 8.2 per texel), so the coat a user sees would be neither the photo's nor ours.
+    Returns the texture images' colour spaces ({image: name}; the USD's ``sourceColorSpace`` sRGB reads as
+    "sRGB")."""
+    scene.display_settings.display_device = "sRGB"
+    scene.view_settings.view_transform = "Standard"
+    scene.view_settings.look = "None"
+    scene.view_settings.exposure = 0.0
+    scene.view_settings.gamma = 1.0
+    return {img.name: img.colorspace_settings.name for img in bpy.data.images if img.source == "FILE"}
+
+
 def render(path, frame, res, samples, body, fur):
     """Render ``frame`` with a temporary camera, sun, ground plane and world colour; all of them are removed
     again afterwards (the saved .blend holds the asset only, no render scaffolding)."""
@@ -297,6 +313,8 @@ def main(job_path):
         scene.frame_start, scene.frame_end = 1, first["frames"]
         scene.render.fps = int(round(first["fps"]))
         report["actions"] = [a.name for a in actions]
+    report["texture_colorspaces"] = show_colours_as_painted(scene)
+    report["view_transform"] = scene.view_settings.view_transform
     if job.get("render"):
         frame = job["render_frame"] or (1 + job["clips"][0]["frames"] // 2 if job["clips"] else 1)
         report["render_seconds"] = render(job["render"], frame, tuple(job["render_res"]), job["render_samples"],
