@@ -236,7 +236,8 @@ def _render(path, frame, res, samples, body, fur):
     cam.rotation_euler = (Vector(centre) - cam.location).to_track_quat("-Z", "Y").to_euler()
     scene.camera = cam
     sun_data = bpy.data.lights.new("Sun", "SUN")
-    sun_data.energy = 3.0
+    # lit white ≈ 1: the view transform is Standard (show_colours_as_painted), which clips what AgX would compress
+    sun_data.energy = 2.0
     sun = bpy.data.objects.new("Sun", sun_data)
     sun.rotation_euler = (0.7, 0.2, 0.9)
     scene.collection.objects.link(sun)
@@ -249,7 +250,7 @@ def _render(path, frame, res, samples, body, fur):
     bg = next((n for n in scene.world.node_tree.nodes if n.type == "BACKGROUND"), None)
     if bg is not None:
         bg.inputs["Color"].default_value = (0.55, 0.6, 0.65, 1.0)
-        bg.inputs["Strength"].default_value = 0.8
+        bg.inputs["Strength"].default_value = 0.5
     # a ground plane at the paws
     bpy.ops.mesh.primitive_plane_add(size=size * 4, location=(centre[0], centre[1], float(lo[2])))
     scene.render.engine = "CYCLES"
