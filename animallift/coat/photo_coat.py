@@ -153,10 +153,25 @@ def _candidates(template, species: str, breeds: tuple[str, ...], n_per_breed: in
     return tuple(ids), np.stack(curves)
 
 
+SPATIAL_PATTERNS = frozenset({"tabby", "spotted", "brindle", "merle", "ticked"})
+"""Breed-table coat patterns made of repeated small marks (stripes, spots, flecks). The recipe pick compares
+lightness-rank curves, which cannot tell stripes from shading: a uniform coat in side light has the same curves
+as a tabby's. So such a pattern is used only when the recognizer saw its breed."""
+
+
 def _breeds(species: str, breeds) -> tuple[str, ...]:
+    """The candidate recipe breeds: ``breeds`` when the recognizer named some; else every breed of ``species``
+    without a :data:`SPATIAL_PATTERNS` coat (all of them if none is left). With no breed seen, the stripes of
+    a tabby would be a guess on the animal of the photo: the greyscale wolf and the spectacled bear, whose
+    coats the render-trained head calls a cat's, came out striped."""
+    from animallift.canon.breeds import load_breeds
     from animallift.canon.morphology import BREEDS
 
-    return tuple(breeds) if breeds else tuple(BREEDS[species])
+    if breeds:
+        return tuple(breeds)
+    pattern = {b.id: b.coat.pattern for b in load_breeds()}
+    plain = tuple(b for b in BREEDS[species] if pattern.get(b) not in SPATIAL_PATTERNS)
+    return plain or tuple(BREEDS[species])
 
 
 def pick_recipe(template, species: str, photo_curves: np.ndarray, config: PhotoCoatConfig,

@@ -96,3 +96,21 @@ def test_a_near_grey_photo_takes_the_breed_hue_but_keeps_its_lightness():
     g_plain, _ = coat([50.0, 25.0, 35.0], 0.0)
     g_prior, g_info = coat([50.0, 25.0, 35.0], 0.5)
     assert g_info["breed_prior_weight"] < 0.06 and np.abs(g_prior - g_plain).max() < 2.5, (g_plain, g_prior)
+
+
+def test_without_a_seen_breed_no_striped_or_spotted_recipe_is_a_candidate():
+    from animallift.canon.breeds import load_breeds
+    from animallift.canon.template import load_template
+    from animallift.coat.photo_coat import SPATIAL_PATTERNS, _breeds, photo_coat
+
+    pattern = {b.id: b.coat.pattern for b in load_breeds()}
+    for species in ("cat", "dog"):
+        plain = _breeds(species, ())
+        assert plain and not {pattern[b] for b in plain} & SPATIAL_PATTERNS, plain
+    assert _breeds("cat", ("tabby",)) == ("tabby",)                      # a seen tabby keeps its stripes
+    yy, xx = np.mgrid[0:120, 0:160]
+    mask = (((yy - 60) / 50.0) ** 2 + ((xx - 80) / 60.0) ** 2 < 1).astype(np.float32)
+    rgb = np.full((120, 160, 3), 0.3, np.float32) * (0.7 + 0.6 * (xx / 160.0))[..., None]   # uniform, side-lit
+    _, info = photo_coat(load_template(), "cat", rgb.astype(np.float32), mask,
+                         PhotoCoatConfig(res=64, illuminant=IlluminantConfig(method="none")))
+    assert pattern[info["recipe"]] not in SPATIAL_PATTERNS, info
