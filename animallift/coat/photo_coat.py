@@ -5,7 +5,8 @@ our procedural coat recipes (:mod:`animallift.synth.texture`); what they cannot 
 animal — comes from the photo's animal pixels (the recognizer's mask). Two steps:
 
 1. **Pick the recipe.** Candidates are coats of the recognised breeds (the recognizer's likeliest breed-table
-   entries; every breed of the species when none is given), a few seeded colourways each, painted at low
+   entries; when none is given, every breed of the species whose coat is not striped or spotted:
+   :data:`SPATIAL_PATTERNS`), a few seeded colourways each, painted at low
    resolution; the one whose CIELAB lightness/chroma quantile curves over the UV charts are closest to the
    photo's animal pixels wins (so a black-and-white photo gets a piebald or tuxedo layout, a solid golden one a
    solid coat).
