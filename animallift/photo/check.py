@@ -41,9 +41,7 @@ def asset_coats(assets: Path, coats_tsv: Path) -> dict:
     """The devset coat and species check on the assets of one ``pipeline run`` (``assets``/STEM/asset.json and
     STEM/textures/*.png) against COATS.tsv -> {"rows": [...], "exact", "passes", "unambiguous", "median_de00",
     "species_right", "n"}; exact/passes/median ΔE over the unambiguous photos."""
-    from animallift.canon.template import load_template
     from animallift.imaging import load_image
-    from animallift.photo.colour import srgb_to_lab
 
     with open(coats_tsv, newline="") as f:
         labels = list(csv.DictReader(f, delimiter="\t"))
@@ -52,19 +50,34 @@ def asset_coats(assets: Path, coats_tsv: Path) -> dict:
         stem = Path(r["filename"]).stem
         info = json.loads((assets / stem / "asset.json").read_text())
         tex = load_image(sorted((assets / stem / "textures").glob("*.png"))[0]).rgb
-        lab = np.median(srgb_to_lab(tex[load_template().uv_mask(tex.shape[0])].astype(np.float64)), axis=0)
-        nearest = nearest_coat_class(lab)
-        rows.append({"photo": stem, "label": r["coat"], "ambiguous": r["ambiguous"] == "1", "nearest": nearest,
-                     "exact": nearest == r["coat"], "passes": coat_class_passes(nearest, r["coat"]),
-                     "de00": round(float(coat_class_distances(lab)[COAT_CLASSES.index(r["coat"])]), 2),
-                     "texture_rgb255": [int(round(v * 255)) for v in lab_to_srgb(lab)],
+        rows.append({"photo": stem, **texture_coat(tex, r["coat"], r["ambiguous"] == "1"),
                      "species": info["species"], "species_label": r["species"],
                      "warnings": info.get("warnings", [])})
+    return {**coat_summary(rows), "species_right": sum(r["species"] == r["species_label"] for r in rows)}
+
+
+def texture_coat(tex: np.ndarray, label: str, ambiguous: bool) -> dict:
+    """The devset coat check of one texture (float [H,W,3] sRGB in [0,1], the contracts' UV layout) against its
+    COATS.tsv ``label``: its median CIELAB over the UV-occupied texels, the nearest class, exact / passes, ΔE00
+    to the label's reference and the median's sRGB (0–255)."""
+    from animallift.canon.template import load_template
+    from animallift.photo.colour import srgb_to_lab
+
+    lab = np.median(srgb_to_lab(tex[load_template().uv_mask(tex.shape[0])].astype(np.float64)), axis=0)
+    nearest = nearest_coat_class(lab)
+    return {"label": label, "ambiguous": ambiguous, "nearest": nearest, "exact": nearest == label,
+            "passes": coat_class_passes(nearest, label),
+            "de00": round(float(coat_class_distances(lab)[COAT_CLASSES.index(label)]), 2),
+            "texture_rgb255": [int(round(v * 255)) for v in lab_to_srgb(lab)]}
+
+
+def coat_summary(rows: list[dict]) -> dict:
+    """{"rows", "n", "unambiguous", "exact", "passes", "median_de00"} of :func:`texture_coat` rows; the counts
+    and the median over the unambiguous ones."""
     clear = [r for r in rows if not r["ambiguous"]]
     return {"rows": rows, "n": len(rows), "unambiguous": len(clear), "exact": sum(r["exact"] for r in clear),
             "passes": sum(r["passes"] for r in clear),
-            "median_de00": round(float(np.median([r["de00"] for r in clear])), 2) if clear else None,
-            "species_right": sum(r["species"] == r["species_label"] for r in rows)}
+            "median_de00": round(float(np.median([r["de00"] for r in clear])), 2) if clear else None}
 
 
 def synthetic_iou(dataset: Path, limit: int, config: MaskConfig = MaskConfig()) -> dict:

@@ -85,3 +85,22 @@ def test_coat_classes_and_the_neighbour_rule():
     assert coat_class_passes("cream", "white") and coat_class_passes("brown", "grey")
     assert not coat_class_passes("black", "white") and not coat_class_passes("ginger", "cream")
     assert len(COAT_CLASSES) == 7
+
+
+def test_texture_coat_scores_a_texture_by_the_devset_rule():
+    from animallift.canon.template import load_template
+    from animallift.photo.check import coat_summary, texture_coat
+    from animallift.photo.coat_colour import COAT_REFERENCES_RGB
+
+    occ = load_template().uv_mask(64)
+    tex = np.zeros((64, 64, 3), np.float32)                   # off-chart texels (black) must not count
+    tex[occ] = np.array(COAT_REFERENCES_RGB["golden"], np.float32) / 255.0
+    golden = texture_coat(tex, "golden", False)
+    assert golden["exact"] and golden["passes"] and golden["de00"] < 0.5 and golden["nearest"] == "golden"
+    ginger = texture_coat(tex, "ginger", False)                 # a neighbour: passes, not exact
+    assert not ginger["exact"] and ginger["passes"] and ginger["de00"] > 5
+    black = texture_coat(tex, "black", True)
+    assert not black["passes"]
+    got = coat_summary([golden, ginger, black])                 # the ambiguous one does not count
+    assert (got["exact"], got["passes"], got["unambiguous"], got["n"]) == (1, 2, 2, 3)
+    assert got["median_de00"] == round((golden["de00"] + ginger["de00"]) / 2, 2)
