@@ -122,11 +122,11 @@ def main() -> None:
 def _refit(mask: np.ndarray, artifacts: Path, stages: dict, rec) -> float:
     """The photo_fit stage's fit (default settings) of the run's geometry to ``mask``: its recorded IoU."""
     from animallift.canon.template import load_template
+    from animallift.canon.morphology import SPECIES
     from animallift.fit.fitter import fit_photo
-    from animallift.recognize.recognition import Recognition
 
     geo = np.load(artifacts / "geometry" / stages["geometry"]["key"] / "data.npz", allow_pickle=False)
-    species = Recognition.from_arrays(dict(rec)).species
+    species = SPECIES[int(np.argmax(rec["species_probs"]))]  # Recognition.species of the stored arrays
     return fit_photo(mask.astype(np.uint8), load_template(), geo["vertices"], geo["joints"], species).iou
 
 

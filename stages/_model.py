@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from animallift.engine.params import param
+from animallift.fields import array, param
 
 
 @dataclass(frozen=True)
@@ -28,6 +28,26 @@ class ModelParams:
                         file=True, ignored_if_set="checkpoint")
     init_seed: int = param(0, "torch seed of the random initialisation when checkpoint is empty", ge=0,
                            le=2**63 - 1, ignored_if_set="checkpoint")
+
+
+@dataclass(frozen=True)
+class Encoding:
+    """The encode stage's output: the encoder's features of the model's input crop (batch of 1)."""
+    tokens: np.ndarray = array("float32", 1, "L", "D")
+    intermediate: np.ndarray = array("float32", 1, "Li", "D")
+    image: np.ndarray = array("float32", 3, "S", "S", doc="the model's input crop")
+    crop_box: np.ndarray = array("int64", 4, doc="the crop's square in photo pixels")
+    model_id: np.ndarray = array("uint8", 32, doc="digest of the network that made the features (:func:`model_id`)")
+    color: np.ndarray | None = array("float32", 1, 1, "D", optional=True)
+
+
+@dataclass(frozen=True)
+class TextureLatent:
+    """The texture_flow stage's output: the texture autoencoder's latent and the coat descriptor it was
+    conditioned on (zeros when the flow reads none)."""
+    z: np.ndarray = array("float32", "C", "h", "w")
+    descriptor: np.ndarray = array("float32", 35)
+    model_id: np.ndarray = array("uint8", 32)
 
 
 def package_weight_files(p: ModelParams) -> dict[str, str]:
@@ -51,10 +71,10 @@ def model_id(p: ModelParams) -> np.ndarray:
     return np.frombuffer(bytes.fromhex(sha256_bytes(canonical_json(ident).encode())), np.uint8).copy()
 
 
-def check_same_model(p: ModelParams, encode: dict, stage: str) -> None:
+def check_same_model(p: ModelParams, made_by: Encoding | TextureLatent, stage: str) -> None:
     from animallift.errors import AnimalLiftError
 
-    if not np.array_equal(np.asarray(encode["model_id"]), model_id(p)):
+    if not np.array_equal(np.asarray(made_by.model_id), model_id(p)):
         raise AnimalLiftError(f"{stage} uses another model than encode; give every model stage the same "
                               "checkpoint/config/init_seed (the &model anchor in pipeline.yaml)")
 
@@ -98,11 +118,11 @@ def load_model(p: ModelParams):
         return _MODELS[ident]
 
 
-def encoder_output(encode: dict):
-    """EncoderOutput from the encode stage's arrays (batch of 1)."""
+def encoder_output(encode: Encoding):
+    """EncoderOutput from the encode stage's output (batch of 1)."""
     import torch
 
     from animallift.model import EncoderOutput
 
-    color = torch.from_numpy(encode["color"]) if "color" in encode else None
-    return EncoderOutput(torch.from_numpy(encode["tokens"]), torch.from_numpy(encode["intermediate"]), color)
+    color = torch.from_numpy(encode.color) if encode.color is not None else None
+    return EncoderOutput(torch.from_numpy(encode.tokens), torch.from_numpy(encode.intermediate), color)

@@ -5,9 +5,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from animallift.engine.contract import out
 from animallift.engine.stage import declare
-from animallift.stages._model import ModelParams, check_same_model, load_model, package_weight_files
+from animallift.parts import Texture
+from animallift.stages._model import ModelParams, TextureLatent, check_same_model, load_model, package_weight_files
 
 
 @dataclass(frozen=True)
@@ -15,15 +15,15 @@ class AeDecodeParams(ModelParams):
     pass
 
 
-def ae_decode(p: AeDecodeParams, *, texture_flow) -> np.ndarray:
+def ae_decode(p: AeDecodeParams, *, texture_flow: TextureLatent) -> Texture:
     import torch
 
     check_same_model(p, texture_flow, "ae_decode")
     model, _ = load_model(p)
     with torch.inference_mode():
-        tex = model.decode_texture(torch.from_numpy(texture_flow["z"])[None])[0]
-    return np.clip(np.rint(tex.permute(1, 2, 0).numpy() * 255.0), 0, 255).astype(np.uint8)
+        tex = model.decode_texture(torch.from_numpy(texture_flow.z)[None])[0]
+    return Texture(np.clip(np.rint(tex.permute(1, 2, 0).numpy() * 255.0), 0, 255).astype(np.uint8))
 
 
-DECLARATION = declare(stage="ae_decode", implementation="model_ae_decode", version="1", inputs=("texture_flow",),
-                      params=AeDecodeParams, codec="image", outputs=out("uint8", "H", "W", 3), fn=ae_decode, files=package_weight_files)
+DECLARATION = declare(stage="ae_decode", implementation="model_ae_decode", version="2", fn=ae_decode,
+                      files=package_weight_files)

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from animallift.engine.contract import out
-from animallift.engine.params import param
 from animallift.engine.stage import ImageInput, declare
-from animallift.stages._model import ModelParams, load_model, model_id, package_weight_files
+from animallift.fields import param
+from animallift.recognize.recognition import Recognition
+from animallift.stages._model import Encoding, ModelParams, load_model, model_id, package_weight_files
 
 
 @dataclass(frozen=True)
@@ -25,27 +25,20 @@ class EncodeParams(ModelParams):
                               "median of the training renders is 0.65)", gt=0.05, le=1.0)
 
 
-def encode(p: EncodeParams, *, image: ImageInput, recognize) -> dict[str, np.ndarray]:
+def encode(p: EncodeParams, *, image: ImageInput, recognize: Recognition) -> Encoding:
     import torch
 
     from animallift.imaging import load_image
     from animallift.preprocess import model_input
 
     model, _ = load_model(p)
-    x, box = model_input(load_image(image.path).rgb, recognize["animal_box"], p.fill, model.cfg.image_size)
+    x, box = model_input(load_image(image.path).rgb, recognize.animal_box, p.fill, model.cfg.image_size)
     with torch.inference_mode():
         enc = model.encode(torch.from_numpy(x)[None])
-    out = {"tokens": enc.tokens.numpy(), "intermediate": enc.intermediate.numpy(), "image": x,
-           "crop_box": box.astype(np.int64), "model_id": model_id(p)}
-    if enc.color is not None:
-        out["color"] = enc.color.numpy()
-    return out
+    return Encoding(tokens=enc.tokens.numpy(), intermediate=enc.intermediate.numpy(), image=x,
+                    crop_box=box.astype(np.int64), model_id=model_id(p),
+                    color=None if enc.color is None else enc.color.numpy())
 
 
-DECLARATION = declare(stage="encode", implementation="model_encode", version="3", inputs=("image", "recognize"),
-                      params=EncodeParams, codec="npz", outputs={
-                          "tokens": out("float32", 1, "L", "D"), "intermediate": out("float32", 1, "Li", "D"),
-                          "image": out("float32", 3, "S", "S", doc="the model's input crop"),
-                          "crop_box": out("int64", 4), "model_id": out("uint8", 32),
-                          "color": out("float32", 1, 1, "D", optional=True)},
-                      fn=encode, files=package_weight_files)
+DECLARATION = declare(stage="encode", implementation="model_encode", version="4", fn=encode,
+                      files=package_weight_files)

@@ -19,13 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from animallift.engine.contract import out
-from animallift.engine.params import param
 from animallift.engine.stage import declare
+from animallift.fields import param
 from animallift.fur.groom_prior import (apply_length_prior, apply_strand_prior, breed_density_map, breed_length_map,
                                         breed_strand_map, prior_breeds)
+from animallift.parts import Geometry, Groom
 from animallift.recognize.recognition import Recognition
-from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
+from animallift.stages._model import (Encoding, ModelParams, check_same_model, encoder_output, load_model,
                                       package_weight_files)
 
 
@@ -44,7 +44,7 @@ class FurParams(ModelParams):
                                       "scaled by the confidence", ge=0.0, le=1.0)
 
 
-def fur(p: FurParams, *, encode, recognize, geometry) -> dict[str, np.ndarray]:
+def fur(p: FurParams, *, encode: Encoding, recognize: Recognition, geometry: Geometry) -> Groom:
     """-> offsets float32 [Hf,Wf,S-1,3] (metres, canonical, root-relative), density float32 [Hf,Wf]."""
     import torch
 
@@ -54,23 +54,20 @@ def fur(p: FurParams, *, encode, recognize, geometry) -> dict[str, np.ndarray]:
         offsets, density = model.predict_fur(encoder_output(encode), seed=p.seed)
     offsets = offsets[0].numpy().astype(np.float32)
     density = density[0].numpy().astype(np.float32)
-    rec = Recognition.from_arrays(recognize)
+    rec = recognize
     breeds = prior_breeds(rec, p.prior_breeds)
     weight = p.groom_prior * rec.confidence
     if weight > 0 and p.groom_shape:
-        prior, grows = breed_strand_map(template, geometry["vertices"], breeds, offsets.shape[0],
+        prior, grows = breed_strand_map(template, geometry.vertices, breeds, offsets.shape[0],
                                         offsets.shape[2] + 1, p.seed)
         offsets = apply_strand_prior(offsets, prior, grows, weight)
     elif weight > 0:
-        prior = breed_length_map(template, geometry["vertices"], breeds, offsets.shape[0], p.seed)
+        prior = breed_length_map(template, geometry.vertices, breeds, offsets.shape[0], p.seed)
         offsets = apply_length_prior(offsets, prior, weight)
     if p.density_prior > 0:
-        prior = breed_density_map(template, geometry["vertices"], breeds, density.shape[0], p.seed)
+        prior = breed_density_map(template, geometry.vertices, breeds, density.shape[0], p.seed)
         density = (p.density_prior * prior + (1.0 - p.density_prior) * np.maximum(density, 0.0)).astype(np.float32)
-    return {"offsets": offsets, "density": density}
+    return Groom(offsets=offsets, density=density)
 
 
-DECLARATION = declare(stage="fur", implementation="model_fur", version="3",
-                      inputs=("encode", "recognize", "geometry"), params=FurParams, codec="npz",
-                      outputs={"offsets": out("float32", "H", "W", "S", 3), "density": out("float32", "H", "W")},
-                      fn=fur, files=package_weight_files)
+DECLARATION = declare(stage="fur", implementation="model_fur", version="4", fn=fur, files=package_weight_files)

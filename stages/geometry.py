@@ -25,10 +25,11 @@ from typing import Literal
 
 import numpy as np
 
-from animallift.engine.contract import out
-from animallift.engine.params import param
 from animallift.engine.stage import declare
-from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
+from animallift.fields import param
+from animallift.parts import Geometry
+from animallift.recognize.recognition import Recognition
+from animallift.stages._model import (Encoding, ModelParams, check_same_model, encoder_output, load_model,
                                       package_weight_files)
 
 
@@ -46,21 +47,18 @@ class GeometryParams(ModelParams):
                                 "shape_prior learned", file=True)
 
 
-def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
-    """-> vertices float32 [N,3], joints float32 [35,3]: canonical frame (zero pose), metres; with a species
-    prior in the model (config geometry.species) also head_species_probs float32 [6] (canon.morphology.SPECIES
-    order): the head's own classifier, for comparison with the recognizer; with shape_prior learned also
-    prior_gate float32 [1]: how much of the shape came from the breed prior."""
+def geometry(p: GeometryParams, *, encode: Encoding, recognize: Recognition) -> Geometry:
+    """-> the canonical mesh; with a species prior in the model (config geometry.species) also the head's own
+    species classifier, for comparison with the recognizer; with shape_prior learned also the prior's gate."""
     import torch
 
     from animallift.canon.morphology import SPECIES
-    from animallift.recognize.recognition import Recognition
     from animallift.recognize.shape_prior import breed_shape, confidence_blend, species_mix
 
     check_same_model(p, encode, "geometry")
     model, template = load_model(p)
     enc = encoder_output(encode)
-    rec = Recognition.from_arrays(recognize)
+    rec = recognize
 
     def residual() -> np.ndarray:  # the head's residual alone: species weights of zero mix no mean shape in
         zero = {s: torch.zeros(1) for s in SPECIES}
@@ -70,8 +68,7 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
         from animallift.recognize.shape_prior import learned_shape
 
         v, gate, head_probs = learned_shape(model, template, enc, rec, p.breed_top_k, p.prior_head)
-        return {"vertices": v, "joints": template.regress_joints(v), "head_species_probs": head_probs,
-                "prior_gate": gate}
+        return Geometry(v, template.regress_joints(v), head_probs, gate)
     with torch.inference_mode():
         head = model.predict_species(enc)
         head_probs = None if head is None else {s: float(v[0]) for s, v in head.items()}
@@ -91,15 +88,9 @@ def geometry(p: GeometryParams, *, encode, recognize) -> dict[str, np.ndarray]:
     else:
         v = confidence_blend(rec, v_breed, v_species)
     v = np.asarray(v, np.float32)
-    out = {"vertices": v, "joints": template.regress_joints(v)}
-    if head_probs is not None:
-        out["head_species_probs"] = np.array([head_probs.get(s, 0.0) for s in SPECIES], np.float32)
-    return out
+    head = None if head_probs is None else np.array([head_probs.get(s, 0.0) for s in SPECIES], np.float32)
+    return Geometry(vertices=v, joints=template.regress_joints(v), head_species_probs=head)
 
 
-DECLARATION = declare(stage="geometry", implementation="model_geometry", version="3",
-                      inputs=("encode", "recognize"), params=GeometryParams, codec="npz",
-                      outputs={"vertices": out("float32", "N", 3), "joints": out("float32", 35, 3),
-                               "head_species_probs": out("float32", 6, optional=True),
-                               "prior_gate": out("float32", 1, optional=True)},
-                      fn=geometry, files=package_weight_files)
+DECLARATION = declare(stage="geometry", implementation="model_geometry", version="4", fn=geometry,
+                      files=package_weight_files)

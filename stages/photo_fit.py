@@ -11,9 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from animallift.engine.contract import out
-from animallift.engine.params import param
 from animallift.engine.stage import declare
+from animallift.fields import param
+from animallift.parts import CameraFit, Geometry
+from animallift.recognize.recognition import Recognition
 
 
 @dataclass(frozen=True)
@@ -28,27 +29,17 @@ class PhotoFitParams:
     seed: int = param(0, "seed of the pose-pool key poses")
 
 
-def photo_fit(p: PhotoFitParams, *, recognize, geometry) -> dict[str, np.ndarray]:
+def photo_fit(p: PhotoFitParams, *, recognize: Recognition, geometry: Geometry) -> CameraFit:
     from animallift.canon.template import load_template
     from animallift.fit.fitter import FitConfig, fit_photo
-    from animallift.recognize.recognition import Recognition
 
-    rec = Recognition.from_arrays(recognize)
     cfg = FitConfig(res=p.res, fov_deg=p.fov_deg, steps=p.steps, camera_steps=p.camera_steps, keep=p.keep,
                     prior=p.prior, seed=p.seed)
-    f = fit_photo(rec.mask, load_template(), geometry["vertices"], geometry["joints"], rec.species, cfg)
-    return {"image_size": np.asarray(f.image_size, np.int64), "K": np.asarray(f.K, np.float64),
-            "canonical_to_camera": np.asarray(f.world_to_camera, np.float64), "iou": np.float32(f.iou),
-            "pose": np.asarray(f.pose, np.float32), "trans": np.asarray(f.trans, np.float32)}
+    f = fit_photo(recognize.mask, load_template(), geometry.vertices, geometry.joints, recognize.species,
+                  cfg)
+    return CameraFit(image_size=np.asarray(f.image_size, np.int64), K=np.asarray(f.K, np.float64),
+                     canonical_to_camera=np.asarray(f.world_to_camera, np.float64), iou=float(f.iou),
+                     pose=np.asarray(f.pose, np.float32), trans=np.asarray(f.trans, np.float32))
 
 
-DECLARATION = declare(stage="photo_fit", implementation="silhouette_photo_fit", version="1",
-                      inputs=("recognize", "geometry"), params=PhotoFitParams, codec="npz",
-                      outputs={"image_size": out("int64", 2, doc="W, H of the photo"),
-                               "K": out("float64", 3, 3, doc="intrinsics, photo pixels (centre of pixel c at c + 0.5)"),
-                               "canonical_to_camera": out("float64", 4, 4, doc="x_cam = M [x,y,z,1], canonical "
-                                                          "frame → OpenCV camera"),
-                               "iou": out("float32", doc="hard silhouette IoU against the recognizer's mask"),
-                               "pose": out("float32", 35, 3, doc="SMAL axis-angle, canonical frame"),
-                               "trans": out("float32", 3, doc="root translation, metres, canonical frame")},
-                      fn=photo_fit)
+DECLARATION = declare(stage="photo_fit", implementation="silhouette_photo_fit", version="2", fn=photo_fit)

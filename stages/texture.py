@@ -16,9 +16,10 @@ from typing import Literal
 
 import numpy as np
 
-from animallift.engine.contract import out
-from animallift.engine.params import param
 from animallift.engine.stage import ImageInput, declare
+from animallift.fields import param
+from animallift.parts import Geometry, Texture
+from animallift.recognize.recognition import Recognition
 
 
 @dataclass(frozen=True)
@@ -46,26 +47,22 @@ class PhotoCoatParams:
                                   "grass, sky, a blue jacket inside the mask are not fur)")
 
 
-def texture(p: PhotoCoatParams, *, image: ImageInput, recognize, geometry) -> np.ndarray:
+def texture(p: PhotoCoatParams, *, image: ImageInput, recognize: Recognition, geometry: Geometry) -> Texture:
     from animallift.canon.template import load_template
     from animallift.coat.photo_coat import PhotoCoatConfig, photo_coat
     from animallift.coat.recipe_breeds import recipe_breeds
     from animallift.imaging import load_image
     from animallift.photo.illuminant import IlluminantConfig
-    from animallift.recognize.recognition import Recognition
 
-    species, breeds = recipe_breeds(Recognition.from_arrays(recognize), geometry.get("head_species_probs"),
+    species, breeds = recipe_breeds(recognize, geometry.head_species_probs,
                                     p.breeds, fused=p.species_from == "fused")
     light = IlluminantConfig(method=p.illuminant, region=p.illuminant_region, strength=p.illuminant_strength)
     cfg = PhotoCoatConfig(res=p.res, candidates_per_breed=p.candidates_per_breed,
                           chroma_keep=p.chroma_keep, lit_median=p.lit_median, seed=p.seed, illuminant=light,
                           coat_hues=PhotoCoatConfig.coat_hues if p.coat_hues else None)
-    tex, _ = photo_coat(load_template(), species, load_image(image.path).rgb, recognize["mask"], cfg,
+    tex, _ = photo_coat(load_template(), species, load_image(image.path).rgb, recognize.mask, cfg,
                         breeds or None)
-    return np.clip(np.rint(tex * 255.0), 0, 255).astype(np.uint8)
+    return Texture(np.clip(np.rint(tex * 255.0), 0, 255).astype(np.uint8))
 
 
-DECLARATION = declare(stage="texture", implementation="photo_coat", version="3",
-                      inputs=("image", "recognize", "geometry"),
-                      params=PhotoCoatParams, codec="image", outputs=out("uint8", "H", "W", 3),
-                      fn=texture)
+DECLARATION = declare(stage="texture", implementation="photo_coat", version="4", fn=texture)

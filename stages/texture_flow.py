@@ -12,11 +12,11 @@ from typing import Literal
 
 import numpy as np
 
-from animallift.engine.contract import out
-from animallift.engine.params import param
 from animallift.engine.stage import ImageInput, declare
-from animallift.stages._model import (ModelParams, check_same_model, encoder_output, load_model,
-                                      package_weight_files)
+from animallift.fields import param
+from animallift.recognize.recognition import Recognition
+from animallift.stages._model import (Encoding, ModelParams, TextureLatent, check_same_model, encoder_output,
+                                      load_model, package_weight_files)
 
 
 @dataclass(frozen=True)
@@ -31,9 +31,8 @@ class TextureFlowParams(ModelParams):
             raise ValueError(f"steps must be >= 1, got {self.steps}")
 
 
-def texture_flow(p: TextureFlowParams, *, encode, image: ImageInput, recognize) -> dict[str, np.ndarray]:
-    """-> z float32 [C,h,w] (the texture autoencoder's latent), descriptor float32 [35] (zeros when the flow
-    reads none)."""
+def texture_flow(p: TextureFlowParams, *, encode: Encoding, image: ImageInput, recognize: Recognition
+                 ) -> TextureLatent:
     import torch
 
     check_same_model(p, encode, "texture_flow")
@@ -43,14 +42,12 @@ def texture_flow(p: TextureFlowParams, *, encode, image: ImageInput, recognize) 
         from animallift.imaging import load_image
         from animallift.photo.coat_colour import animal_descriptor
 
-        desc = animal_descriptor(load_image(image.path).rgb, recognize["mask"]).to_array()
+        desc = animal_descriptor(load_image(image.path).rgb, recognize.mask).to_array()
     z = model.sample_texture_latent(encoder_output(encode), steps=p.steps, cfg_scale=p.cfg_scale, seed=p.seed,
                                     sampler=p.sampler,
                                     descriptor=torch.from_numpy(desc)[None] if model.texture_needs_descriptor else None)
-    return {"z": z[0].numpy().astype(np.float32), "descriptor": desc, "model_id": np.asarray(encode["model_id"])}
+    return TextureLatent(z=z[0].numpy().astype(np.float32), descriptor=desc, model_id=np.asarray(encode.model_id))
 
 
-DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="2",
-                      inputs=("encode", "image", "recognize"), params=TextureFlowParams, codec="safetensors",
-                      outputs={"z": out("float32", "C", "h", "w"), "descriptor": out("float32", 35),
-                               "model_id": out("uint8", 32)}, fn=texture_flow, files=package_weight_files)
+DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="3", fn=texture_flow,
+                      files=package_weight_files)

@@ -3,20 +3,25 @@
 =============  ===========================================  ================================
 codec          value (what the stage returns / receives)    payload files
 =============  ===========================================  ================================
-npz            dict[str, np.ndarray] (numeric/bool dtypes)  data.npz (deterministic bytes)
-safetensors    dict[str, np.ndarray]                        data.safetensors
-json           JSON data (dict/list/str/number/bool/None)   data.json
-image          np.ndarray [H,W] or [H,W,C]; uint8/uint16 →  image.png / image.exr (OpenImageIO)
-               PNG, float32 → EXR (linear, unclamped)
+arrays         a frozen dataclass (the stage's return       data.npz (its :func:`animallift.fields.array`
+               annotation), e.g. ``Recognition``            fields, deterministic bytes) + data.json (its
+                                                            other fields: str, tuples, ...; when it has any)
 directory      :class:`DirectoryArtifact`                   asset/... (moved in, not copied)
 =============  ===========================================  ================================
+
+The arrays codec is driven by the dataclass's fields alone: an array field is stored with its declared dtype (a
+scalar field typed ``float``/``int``/``bool`` as a 0-d array, handed back as that Python type), an optional
+field left None is not stored, every other field goes to JSON. Loading needs the class (the stage's
+declaration has it); without it the fields come back as a dict (tools that look into a store).
 """
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 import os
 import shutil
+import typing
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from animallift.engine.errors import DeclarationError
-
+from animallift.fields import array_specs
 
 @dataclass(frozen=True)
 class DirectoryArtifact:
@@ -46,99 +51,89 @@ class Codec:
         """Write ``value`` as files into the existing empty directory ``dest``; return extra manifest data."""
         raise NotImplementedError
 
-    def load(self, src: Path, meta: dict) -> Any:
-        """Read the value back from ``src`` (``meta``: what :meth:`save` returned)."""
+    def load(self, src: Path, meta: dict, cls: type | None = None) -> Any:
+        """Read the value back from ``src`` (``meta``: what :meth:`save` returned; ``cls``: the value's type)."""
         raise NotImplementedError
 
 
-def _check_arrays(value: Any, codec: str) -> dict[str, np.ndarray]:
-    if not isinstance(value, dict) or not value:
-        raise DeclarationError(f"{codec} codec expects a non-empty dict of arrays, got {type(value).__name__}")
-    out = {}
-    for k, v in value.items():
-        a = np.asarray(v)
-        if a.dtype.kind not in "biuf":
-            raise DeclarationError(f"{codec} codec: array {k!r} has dtype {a.dtype}; only bool/int/float")
-        out[str(k)] = np.ascontiguousarray(a)
-    return out
+def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    """An npz of ``arrays`` whose bytes depend on the arrays alone (sorted names, a fixed timestamp: np.savez
+    stamps the current time, so its bytes differ per run)."""
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED, allowZip64=True) as zf:
+        for k in sorted(arrays):
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.ascontiguousarray(arrays[k]), allow_pickle=False)
+            zf.writestr(zipfile.ZipInfo(f"{k}.npy", date_time=(1980, 1, 1, 0, 0, 0)), buf.getvalue())
 
 
-class NpzCodec(Codec):
-    name = "npz"
-
-    def save(self, value, dest):
-        arrays = _check_arrays(value, self.name)
-        # Own zip writer with a fixed timestamp: np.savez stamps the current time, so bytes would differ per run.
-        with zipfile.ZipFile(dest / "data.npz", "w", zipfile.ZIP_STORED, allowZip64=True) as zf:
-            for k in sorted(arrays):
-                buf = io.BytesIO()
-                np.lib.format.write_array(buf, arrays[k], allow_pickle=False)
-                zf.writestr(zipfile.ZipInfo(f"{k}.npy", date_time=(1980, 1, 1, 0, 0, 0)), buf.getvalue())
-        return {"arrays": {k: [str(a.dtype), list(a.shape)] for k, a in sorted(arrays.items())}}
-
-    def load(self, src, meta):
-        with np.load(src / "data.npz", allow_pickle=False) as z:
-            return {k: z[k] for k in z.files}
+def _scalar_type(cls: type, name: str) -> type | None:
+    """float/int/bool when field ``name`` of ``cls`` is typed as that Python scalar (stored as a 0-d array)."""
+    tp = typing.get_type_hints(cls).get(name)
+    return tp if tp in (float, int, bool) else None
 
 
-class SafetensorsCodec(Codec):
-    name = "safetensors"
-
-    def save(self, value, dest):
-        from safetensors.numpy import save_file
-
-        arrays = _check_arrays(value, self.name)
-        save_file(arrays, str(dest / "data.safetensors"))
-        return {"arrays": {k: [str(a.dtype), list(a.shape)] for k, a in sorted(arrays.items())}}
-
-    def load(self, src, meta):
-        from safetensors.numpy import load_file
-
-        return load_file(str(src / "data.safetensors"))
+def normalize(value: Any) -> Any:
+    """``value`` as the arrays codec hands it back after a save and load: scalar fields rounded through their
+    declared dtype (a float32 ``animal_mass`` is read back as that float32 value). Downstream stages always get
+    this form, whether their input was just computed or loaded from the cache, so both give the same bytes."""
+    cls = type(value)
+    changes = {}
+    for name, spec in array_specs(cls).items():
+        v = getattr(value, name)
+        tp = _scalar_type(cls, name)
+        if v is not None and tp is not None:
+            changes[name] = tp(np.asarray(v, spec.dtype).reshape(-1)[0])
+    return dataclasses.replace(value, **changes) if changes else value
 
 
-class JsonCodec(Codec):
-    name = "json"
+class ArraysCodec(Codec):
+    name = "arrays"
 
     def save(self, value, dest):
-        (dest / "data.json").write_text(json.dumps(value, sort_keys=True, indent=1, allow_nan=False) + "\n")
-        return {}
+        if not (dataclasses.is_dataclass(value) and not isinstance(value, type)):
+            raise DeclarationError(f"arrays codec expects a dataclass instance, got {type(value).__name__}")
+        specs = array_specs(type(value))
+        arrays, other = {}, {}
+        for f in dataclasses.fields(value):
+            v = getattr(value, f.name)
+            if f.name in specs:
+                if v is not None:
+                    want = specs[f.name].dtype
+                    a = np.asarray(v, want) if _scalar_type(type(value), f.name) else np.asarray(v)
+                    if a.dtype.kind not in "biuf":
+                        raise DeclarationError(f"arrays codec: {f.name!r} has dtype {a.dtype}; only bool/int/float")
+                    if str(a.dtype) != want:
+                        raise DeclarationError(f"arrays codec: {f.name!r} has dtype {a.dtype}, declared {want}")
+                    arrays[f.name] = a
+            else:
+                other[f.name] = v
+        if arrays:
+            write_npz(dest / "data.npz", arrays)
+        if other:
+            (dest / "data.json").write_text(json.dumps(other, sort_keys=True, indent=1, allow_nan=False) + "\n")
+        return {"arrays": {k: [str(a.dtype), list(a.shape)] for k, a in sorted(arrays.items())},
+                "json": sorted(other)}
 
-    def load(self, src, meta):
-        return json.loads((src / "data.json").read_text())
-
-
-class ImageCodec(Codec):
-    name = "image"
-    _formats = {np.dtype(np.uint8): ("png", "uint8"), np.dtype(np.uint16): ("png", "uint16"),
-                np.dtype(np.float32): ("exr", "float")}
-
-    def save(self, value, dest):
-        import OpenImageIO as oiio
-
-        a = np.asarray(value)
-        if a.ndim == 2:
-            a = a[:, :, None]
-        if a.ndim != 3 or a.shape[2] not in (1, 2, 3, 4) or a.dtype not in self._formats:
-            raise DeclarationError(f"image codec expects [H,W(,C<=4)] uint8/uint16/float32, got {a.dtype} {a.shape}")
-        ext, fmt = self._formats[a.dtype]
-        path = dest / f"image.{ext}"
-        out = oiio.ImageOutput.create(str(path))
-        spec = oiio.ImageSpec(a.shape[1], a.shape[0], a.shape[2], fmt)
-        if not (out and out.open(str(path), spec) and out.write_image(np.ascontiguousarray(a)) and out.close()):
-            raise OSError(f"OpenImageIO could not write {path}: {oiio.geterror()}")
-        return {"file": path.name, "dtype": str(a.dtype), "shape": list(np.asarray(value).shape)}
-
-    def load(self, src, meta):
-        import OpenImageIO as oiio
-
-        path = src / meta["file"]
-        inp = oiio.ImageInput.open(str(path))
-        if inp is None:
-            raise OSError(f"OpenImageIO could not read {path}: {oiio.geterror()}")
-        a = inp.read_image(self._formats[np.dtype(meta["dtype"])][1])
-        inp.close()
-        return np.asarray(a, dtype=meta["dtype"]).reshape(meta["shape"])
+    def load(self, src, meta, cls=None):
+        values: dict[str, Any] = {}
+        if meta.get("arrays"):
+            with np.load(src / "data.npz", allow_pickle=False) as z:
+                values.update({k: z[k] for k in z.files})
+        if meta.get("json"):
+            values.update(json.loads((src / "data.json").read_text()))
+        if cls is None:
+            return values
+        names = {f.name: f for f in dataclasses.fields(cls)}
+        hints = typing.get_type_hints(cls)
+        for k in list(values):
+            if k not in names:
+                raise DeclarationError(f"stored field {k!r} is not a field of {cls.__name__}")
+            tp = _scalar_type(cls, k) if k in array_specs(cls) else None
+            if tp is not None:
+                values[k] = tp(values[k].reshape(-1)[0])
+            elif typing.get_origin(hints[k]) is tuple and isinstance(values[k], list):
+                values[k] = tuple(values[k])  # JSON has lists only
+        return cls(**values)
 
 
 class DirectoryCodec(Codec):
@@ -157,9 +152,8 @@ class DirectoryCodec(Codec):
             shutil.copytree(root, dest / "asset")
         return {"outputs": dict(sorted(value.outputs.items()))}
 
-    def load(self, src, meta):
+    def load(self, src, meta, cls=None):
         return DirectoryArtifact(src / "asset", dict(meta.get("outputs", {})))
 
 
-CODECS: dict[str, Codec] = {c.name: c for c in (NpzCodec(), SafetensorsCodec(), JsonCodec(), ImageCodec(),
-                                                 DirectoryCodec())}
+CODECS: dict[str, Codec] = {c.name: c for c in (ArraysCodec(), DirectoryCodec())}

@@ -1,50 +1,49 @@
-"""Declared stage outputs: the names, dtypes and shapes an artifact must have, checked when it is made.
+"""Stage outputs: the frozen dataclass a stage returns, its array fields checked whenever the stage runs.
 
-A stage declares ``outputs={"vertices": out("float32", "N", 3), ...}`` (a dict-valued artifact: npz,
-safetensors) or ``outputs=out("uint8", "H", "W", 3)`` (one array: the image codec). Dimensions are ints (that
-size), names (any size, but the same name means the same size across the stage's outputs) or ``...`` (any number
-of further dimensions). A key marked ``optional=True`` may be absent; an undeclared key is an error, so the
-declaration is the whole contract a downstream stage, evaluation and USD export may rely on. A violation is a
-bug in the stage, not bad input: it raises :class:`StageOutputError` before anything is stored.
+A stage's return annotation names its output type, e.g. ``-> Geometry``; the type's fields declared with
+:func:`animallift.fields.array` (``vertices: np.ndarray = array("float32", "N", 3)``) are its contract: dtype and
+shape (ints: that size; names: any size, the same name the same size across the output's fields; ``...`` last:
+any further dimensions). An ``optional=True`` field may be None. The dataclass is the whole contract a
+downstream stage, evaluation and USD export may rely on, and the codec stores exactly its fields. A violation is
+a bug in the stage, not bad input: it raises :class:`StageOutputError` before anything is stored.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
 from typing import Any
 
 import numpy as np
 
+from animallift.engine.codecs import DirectoryArtifact
 from animallift.engine.errors import DeclarationError, StageOutputError
+from animallift.fields import ArraySpec, array_specs
+
+Out = ArraySpec
 
 
-@dataclass(frozen=True)
-class Out:
-    dtype: str
-    shape: tuple
-    optional: bool = False
-    doc: str = ""
+def check_output_type(implementation: str, cls: Any) -> None:
+    """DeclarationError unless ``cls`` is a frozen dataclass whose array-typed fields all declare dtype and
+    shape (or :class:`DirectoryArtifact`)."""
+    if cls is DirectoryArtifact:
+        return
+    if not (isinstance(cls, type) and dataclasses.is_dataclass(cls) and cls.__dataclass_params__.frozen):
+        raise DeclarationError(f"{implementation}: the return annotation must be a frozen dataclass of arrays "
+                               f"or DirectoryArtifact, got {getattr(cls, '__name__', cls)!r}")
+    import typing
 
-    def describe(self) -> str:
-        dims = ", ".join("..." if d is Ellipsis else str(d) for d in self.shape)
-        return f"{self.dtype} [{dims}]"
-
-
-def out(dtype: str, *shape, optional: bool = False, doc: str = "") -> Out:
-    """An output's contract: numpy dtype name and shape (ints, dimension names, ``...``)."""
-    try:
-        np.dtype(dtype)
-    except TypeError:
-        raise DeclarationError(f"output dtype {dtype!r} is not a numpy dtype name") from None
-    for i, d in enumerate(shape):
-        if d is Ellipsis and i != len(shape) - 1:
-            raise DeclarationError("... may only end an output shape")
-        if not (d is Ellipsis or isinstance(d, str) or (isinstance(d, int) and d >= 0)):
-            raise DeclarationError(f"output dimension {d!r} must be an int >= 0, a name or ...")
-    return Out(str(np.dtype(dtype)), tuple(shape), optional, doc)
+    hints = typing.get_type_hints(cls)
+    specs = array_specs(cls)
+    for f in dataclasses.fields(cls):
+        tp = hints[f.name]
+        if f.name not in specs and (tp is np.ndarray or np.ndarray in typing.get_args(tp)):
+            raise DeclarationError(f"{implementation}: {cls.__name__}.{f.name} is an array; declare its dtype and "
+                                   f"shape with animallift.fields.array(...)")
+    if not specs:
+        raise DeclarationError(f"{implementation}: {cls.__name__} declares no array fields")
 
 
-def _check_one(where: str, spec: Out, value: Any, sizes: dict[str, int]) -> None:
-    arr = np.asarray(value)
+def _check_one(where: str, spec: ArraySpec, value: Any, sizes: dict[str, int], scalar: bool) -> None:
+    arr = np.asarray(value, spec.dtype) if scalar else np.asarray(value)
     if str(arr.dtype) != spec.dtype:
         raise StageOutputError(f"{where} is {arr.dtype}, declared {spec.describe()}")
     open_ended = bool(spec.shape) and spec.shape[-1] is Ellipsis
@@ -60,23 +59,22 @@ def _check_one(where: str, spec: Out, value: Any, sizes: dict[str, int]) -> None
                                        f"{want} = {sizes[want]} (declared {spec.describe()})")
 
 
-def check_outputs(implementation: str, outputs: dict[str, Out] | Out | None, value: Any) -> None:
-    """Raise StageOutputError unless ``value`` keeps the declared ``outputs`` (None: nothing declared)."""
-    if outputs is None:
+def check_outputs(implementation: str, cls: Any, value: Any) -> None:
+    """Raise StageOutputError unless ``value`` is a ``cls`` whose array fields keep their declarations."""
+    import typing
+
+    if cls is None:
         return
+    if not isinstance(value, cls):
+        raise StageOutputError(f"{implementation} returned {type(value).__name__}, declared {cls.__name__}")
+    if cls is DirectoryArtifact:
+        return
+    hints = typing.get_type_hints(cls)
     sizes: dict[str, int] = {}
-    if isinstance(outputs, Out):
-        _check_one(f"{implementation}'s output", outputs, value, sizes)
-        return
-    if not isinstance(value, dict):
-        raise StageOutputError(f"{implementation} returned {type(value).__name__}, declared a dict of arrays")
-    extra = sorted(set(value) - set(outputs))
-    if extra:
-        raise StageOutputError(f"{implementation} returned undeclared output(s) {', '.join(extra)}; declare them")
-    for name, spec in outputs.items():
-        if name not in value:
+    for name, spec in array_specs(cls).items():
+        v = getattr(value, name)
+        if v is None:
             if spec.optional:
                 continue
             raise StageOutputError(f"{implementation} did not return its declared output {name!r}")
-        _check_one(f"{implementation}'s {name!r}", spec, value[name], sizes)
-
+        _check_one(f"{implementation}'s {name!r}", spec, v, sizes, hints[name] in (float, int, bool))

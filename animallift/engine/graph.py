@@ -100,7 +100,7 @@ def run_node(job: NodeJob, *upstream: Output) -> Output:
         if job.mode == "load" or (entry is not None and not job.force):
             if entry is None:
                 raise CorruptEntryError(job.stage, job.key, "entry vanished after planning")
-            value = store.load(entry)
+            value = store.load(entry, job.decl.output)
             rec = StageRecord(job.stage, "cached", time.perf_counter() - t0, job.key)
         else:
             inputs = {name: up.value for name, up in zip(job.input_names, upstream)}
@@ -112,7 +112,7 @@ def run_node(job: NodeJob, *upstream: Output) -> Output:
                             libraries=library_versions(), timings={"compute_s": round(compute_s, 6)})
             # --force replaces the old entry only once the new one is complete: an interrupted --force keeps it
             entry, won = store.put(job.stage, job.key, value, manifest, replace=entry is not None)
-            value = store.load(entry) if (not won or job.decl.codec == "directory") else value
+            value = store.load(entry, job.decl.output) if (not won or job.decl.codec == "directory") else value
             rec = StageRecord(job.stage, "computed", time.perf_counter() - t0, job.key, job.reason)
         if job.publish:
             _published(rec, value)

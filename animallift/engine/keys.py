@@ -20,8 +20,9 @@ from typing import Any, Callable
 
 from animallift.engine.errors import DeclarationError, SpecError
 
-KEY_SCHEMA = 3  # 2: code digests follow the stage module's imports and hash normalised source; 3: and the
-# package data files those modules name (canon/breeds.yaml, coat/candidate_curves.npz)
+KEY_SCHEMA = 4  # 2: code digests follow the stage module's imports and hash normalised source; 3: and the
+# package data files those modules name (canon/breeds.yaml, coat/candidate_curves.npz); 4: artifacts are the
+# stages' typed output dataclasses (the arrays codec), not dicts of arrays or images
 _CHUNK = 1 << 20
 _memo: dict[tuple, Any] = {}
 _RACY_S = 2.0  # a file modified this recently may change again within one mtime tick: never cache its digest

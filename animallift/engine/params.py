@@ -15,32 +15,11 @@ import typing
 from typing import Any
 
 from animallift.engine.errors import DeclarationError, SpecError, did_you_mean
+from animallift.fields import param  # noqa: F401 - the params field, re-exported for stage modules
 
 
 _BOUNDS = (("ge", ">=", lambda v, b: v >= b), ("gt", ">", lambda v, b: v > b),
            ("le", "<=", lambda v, b: v <= b), ("lt", "<", lambda v, b: v < b))
-
-
-def param(default: Any, doc: str, *, file: bool = False, ge: float | None = None, gt: float | None = None,
-          le: float | None = None, lt: float | None = None, ignored_if_set: str | None = None,
-          filename: bool = False) -> Any:
-    """A params-dataclass field with its docstring.
-
-    ``file=True`` marks a path to a file or directory (model weights, config) that enters the cache key by the
-    digest of its bytes, not by its path string; an empty string means "no file".
-    ``ge``/``gt``/``le``/``lt``: the valid range of a number (each element of a tuple of numbers); values
-    outside it are a SpecError naming the YAML path, the range and the default. Floats must be finite
-    everywhere (NaN and ±inf are refused for every float param, ranged or not).
-    ``ignored_if_set="other"``: the stage does not read this param while param ``other`` is set (truthy), so it
-    enters the cache key as null then (see :func:`animallift.engine.plan.stage_keys`).
-    ``filename=True``: the value becomes a file name inside the stage's output (e.g. the asset's stem), so it
-    must be a plain name (:func:`check_plain_name`): no path separator, not empty, not ``.``/``..``.
-    """
-    if isinstance(default, (list, dict, set)):
-        raise DeclarationError(f"param default {default!r} is mutable; use a tuple")
-    bounds = {k: v for k, v in (("ge", ge), ("gt", gt), ("le", le), ("lt", lt)) if v is not None}
-    return dataclasses.field(default=default, metadata={"doc": doc, "file": file, "bounds": bounds,
-                                                        "ignored_if_set": ignored_if_set, "filename": filename})
 
 
 def bounds_of(f: dataclasses.Field) -> dict[str, float]:

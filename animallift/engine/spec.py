@@ -132,7 +132,24 @@ def parse_spec(data: Any, *, registry: Registry | None = None, source: str = "pi
         st = stages[stage]
         new = absolute_files(replace_param(st.params, field, value, f"--set {stage}.{field}"), Path.cwd())
         stages[stage] = StageSpec(st.name, st.implementation, st.inputs, new, st.decl)
+    _check_input_types(stages)
     return PipelineSpec(SCHEMA_VERSION, _topological(stages), source)
+
+
+def _check_input_types(stages: dict[str, StageSpec]) -> None:
+    """SpecError when an input is bound to a stage whose output type is not the one the input's parameter is
+    annotated with (e.g. usd_export's ``texture: Texture`` bound to a stage that gives a ``Geometry``)."""
+    for name, st in stages.items():
+        types = dict(zip(st.decl.inputs, st.decl.input_types))
+        for inp, src in st.inputs.items():
+            want = types.get(inp)
+            if src == IMAGE or not isinstance(want, type):
+                continue
+            got = stages[src].decl.output
+            if not (isinstance(got, type) and issubclass(got, want)):
+                raise SpecError(f"stages.{name}.inputs.{inp}: stage {src!r} gives {got.__name__}, but "
+                                f"{st.implementation!r} takes a {want.__name__} there; bind {inp} to a stage that "
+                                f"gives a {want.__name__}")
 
 
 def parse_override(text: str) -> tuple[str, str, Any]:

@@ -1,23 +1,22 @@
 """Stage declarations and the registry that maps implementation names to them.
 
-A stage implementation is declared once, next to its thin function::
+A stage implementation is declared once, next to its thin function; its signature is the declaration::
 
-    @dataclass(frozen=True)
-    class FlowParams:
-        steps: int = param(50, "sampler steps")
-        cfg_scale: float = param(3.0, "classifier-free guidance scale")
+    def sample(p: FlowParams, *, encode: Encoding, recognize: Recognition) -> TextureLatent: ...
 
-    def sample(p: FlowParams, *, encode): ...
+    DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="1", fn=sample)
 
-    DECLARATION = declare(stage="texture_flow", implementation="model_texture_flow", version="1",
-                          inputs=("encode",), params=FlowParams, codec="safetensors", fn=sample)
+- the first parameter's annotation is the params class: a frozen dataclass of :func:`animallift.fields.param`
+  fields (the domain's config dataclass itself, where the stage is a thin call into domain code);
+- the keyword-only parameters name the inputs (``image`` is the photo, an :class:`ImageInput`; ``ctx`` a
+  :class:`StageContext`); each receives the loaded, typed output of the stage bound to it, never a path;
+- the return annotation is the output type: a frozen dataclass whose :func:`animallift.fields.array` fields are
+  the artifact's contract and codec (:mod:`animallift.engine.contract`, :mod:`animallift.engine.codecs`), or
+  :class:`animallift.engine.codecs.DirectoryArtifact` for a folder of files.
 
-The function receives its params instance and its inputs as keyword arguments (loaded, typed values: never
-paths), plus ``ctx`` (a :class:`StageContext`) when it takes a parameter of that name; it returns the value
-that the declared codec stores. The code digest covers the module of ``fn`` and everything it imports from
-``animallift.*``, transitively (:func:`animallift.engine.keys.code_digest`); ``code=`` adds modules the
-imports do not show. The registry loads stage modules lazily from their dotted path, so the engine
-itself never imports torch or domain code.
+The code digest covers the module of ``fn`` and everything it imports from ``animallift.*``, transitively
+(:func:`animallift.engine.keys.code_digest`); ``code=`` adds modules the imports do not show. The registry
+loads stage modules lazily from their dotted path, so the engine itself never imports torch or domain code.
 """
 from __future__ import annotations
 
@@ -62,10 +61,11 @@ class StageDecl:
 
     stage: DAG node name it implements (``texture_flow``); implementation: registry name; version: bumped by
     hand when behaviour changes in a way the code digest cannot see; inputs: input names, passed to ``fn`` as
-    keyword arguments; params: frozen params dataclass; codec: name in :mod:`animallift.engine.codecs`;
-    code: extra dotted modules/packages for the code digest (the module of ``fn`` and its transitive
-    ``animallift.*`` imports always count); deterministic: same key -> same
-    bytes (recorded in the manifest); files: extra key files, see :func:`declare`.
+    keyword arguments (with their annotated types in ``input_types``); params: frozen params dataclass;
+    output: the output type (a frozen dataclass of arrays, or DirectoryArtifact); codec: its codec's name in
+    :mod:`animallift.engine.codecs`; code: extra dotted modules/packages for the code digest (the module of
+    ``fn`` and its transitive ``animallift.*`` imports always count); deterministic: same key -> same bytes
+    (recorded in the manifest); files: extra key files, see :func:`declare`.
     """
 
     stage: str
@@ -76,59 +76,68 @@ class StageDecl:
     codec: str
     code: tuple[str, ...]
     fn: Callable[..., Any]
+    output: type
+    input_types: tuple[Any, ...] = ()
     deterministic: bool = True
     wants_ctx: bool = False
     files: Callable[[Any], dict[str, str]] | None = None
-    outputs: Any = None
-    """the declared outputs (:mod:`animallift.engine.contract`), checked on every call; None: undeclared"""
 
     def __call__(self, params: Any, inputs: dict[str, Any], ctx: StageContext) -> Any:
+        """Run the stage and check its output; returns the output as a downstream stage receives it (the
+        codec's :func:`~animallift.engine.codecs.normalize`d form, the same computed or loaded)."""
+        from animallift.engine.codecs import normalize
         from animallift.engine.contract import check_outputs
 
         kwargs = dict(inputs)
         if self.wants_ctx:
             kwargs["ctx"] = ctx
         value = self.fn(params, **kwargs)
-        check_outputs(self.implementation, self.outputs, value)
-        return value
+        check_outputs(self.implementation, self.output, value)
+        return value if self.codec == "directory" else normalize(value)
 
 
-def declare(*, stage: str, implementation: str, version: str, inputs: tuple[str, ...], params: type,
-            codec: str, fn: Callable[..., Any], code: tuple[str, ...] = (), deterministic: bool = True,
-            files: Callable[[Any], dict[str, str]] | None = None, outputs: Any = None) -> StageDecl:
-    """Check and build a :class:`StageDecl` (raises DeclarationError on any inconsistency).
+def declare(*, stage: str, implementation: str, version: str, fn: Callable[..., Any], code: tuple[str, ...] = (),
+            deterministic: bool = True, files: Callable[[Any], dict[str, str]] | None = None) -> StageDecl:
+    """Check and build a :class:`StageDecl` from ``fn``'s signature (raises DeclarationError on any
+    inconsistency): params class, inputs and output type as the module docstring says.
 
     ``files(params) -> {label: path}`` names extra files whose bytes enter the key (e.g. pretrained weights
     shipped in a package); params declared with ``param(..., file=True)`` are covered without it.
-    ``outputs``: the artifact's contract (:mod:`animallift.engine.contract`): ``{name: out(dtype, *shape)}``
-    for a dict of arrays, one ``out(...)`` for an image; checked whenever the stage runs.
     """
-    from animallift.engine.contract import Out
-    from animallift.engine.codecs import CODECS
+    import typing
+
+    from animallift.engine.codecs import DirectoryArtifact
+    from animallift.engine.contract import check_output_type
 
     for label, name in (("stage", stage), ("implementation", implementation)):
         if not _NAME.match(name):
             raise DeclarationError(f"{label} name {name!r} must match [a-z][a-z0-9_]*")
-    if codec not in CODECS:
-        raise DeclarationError(f"{implementation}: unknown codec {codec!r}{did_you_mean(codec, CODECS)}")
-    check_params_class(params)
+    try:
+        hints = typing.get_type_hints(fn)
+    except NameError as exc:
+        raise DeclarationError(f"{implementation}: an annotation of fn names an unknown type ({exc}); import it "
+                               "at module level") from None
     sig = inspect.signature(fn)
-    names = list(sig.parameters)
-    if not names:
+    params_list = list(sig.parameters.values())
+    if not params_list or params_list[0].kind not in (inspect.Parameter.POSITIONAL_ONLY,
+                                                      inspect.Parameter.POSITIONAL_OR_KEYWORD):
         raise DeclarationError(f"{implementation}: fn must take the params instance first")
-    kw = set(names[1:])
-    wants_ctx = "ctx" in kw
-    if kw - {"ctx"} != set(inputs):
-        raise DeclarationError(f"{implementation}: fn keyword arguments {sorted(kw - {'ctx'})} "
-                               f"must equal declared inputs {sorted(inputs)}")
-    if outputs is not None:
-        dict_codec = codec in ("npz", "safetensors")
-        if dict_codec and not (isinstance(outputs, dict) and all(isinstance(v, Out) for v in outputs.values())):
-            raise DeclarationError(f"{implementation}: outputs of a {codec} stage are {{name: out(...)}}")
-        if not dict_codec and not isinstance(outputs, Out):
-            raise DeclarationError(f"{implementation}: outputs of a {codec} stage are one out(...)")
-    return StageDecl(stage, implementation, str(version), tuple(inputs), params, codec, tuple(code), fn,
-                     deterministic, wants_ctx, files, outputs)
+    params = hints.get(params_list[0].name)
+    if params is None:
+        raise DeclarationError(f"{implementation}: annotate fn's first parameter with its params class")
+    check_params_class(params)
+    rest = params_list[1:]
+    if any(p.kind is not inspect.Parameter.KEYWORD_ONLY for p in rest):
+        raise DeclarationError(f"{implementation}: inputs are keyword-only parameters (after `*`)")
+    wants_ctx = any(p.name == "ctx" for p in rest)
+    inputs = tuple(p.name for p in rest if p.name != "ctx")
+    if "return" not in hints:
+        raise DeclarationError(f"{implementation}: annotate fn's return type (a frozen dataclass of arrays)")
+    output = hints["return"]
+    check_output_type(implementation, output)
+    codec = "directory" if output is DirectoryArtifact else "arrays"
+    return StageDecl(stage, implementation, str(version), inputs, params, codec, tuple(code), fn, output,
+                     tuple(hints.get(n) for n in inputs), deterministic, wants_ctx, files)
 
 
 class Registry:

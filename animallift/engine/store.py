@@ -299,12 +299,21 @@ class Store:
                 return None, f"corrupt entry: payload {rel} digest mismatch"
         return Entry(stage, key, path, manifest), ""
 
-    def load(self, entry: Entry) -> Any:
-        """The stored value, after verifying every payload digest (raises CorruptEntryError)."""
+    def load(self, entry: Entry, cls: type | None = None) -> Any:
+        """The stored value, after verifying every payload digest (raises CorruptEntryError); ``cls``: its type
+        (the stage's output dataclass; None: an arrays entry comes back as a dict of its fields)."""
         checked, reason = self.check(entry.stage, entry.key, full=True)
         if checked is None:
             raise CorruptEntryError(entry.stage, entry.key, reason)
-        return CODECS[checked.manifest["codec"]].load(checked.path, checked.manifest.get("codec_meta", {}))
+        codec = CODECS.get(checked.manifest["codec"])
+        if codec is None:  # an entry of an older engine (npz, image codecs): recomputed, never misread
+            raise CorruptEntryError(entry.stage, entry.key, f"codec {checked.manifest['codec']!r} is not this "
+                                                            "engine's")
+        try:
+            return codec.load(checked.path, checked.manifest.get("codec_meta", {}), cls)
+        except (TypeError, ValueError, KeyError) as exc:  # fields that do not fit the stage's output type
+            raise CorruptEntryError(entry.stage, entry.key, f"payload does not fit {getattr(cls, '__name__', cls)}: "
+                                                            f"{exc}") from None
 
     # -- write --------------------------------------------------------------------------------------------
     def scratch_dir(self, stage: str) -> Path:

@@ -2,8 +2,8 @@
 
 Evaluation predicts through exactly the code a user's run executes (recognize → encode → geometry, fur, texture
 and whatever a pipeline file swaps in), so MODEL.md's numbers are the numbers of ``pipeline run``. Only the
-cache and the USD export are left out: the stages' values go from one function to the next in memory (the same
-values their codecs would store). Each image is written to a temporary PNG, because stages read the photo from
+cache and the USD export are left out: the stages' typed outputs go from one function to the next in memory (the
+same values their codecs would store and load). Each image is written to a temporary PNG, because stages read the photo from
 a file, as in a run.
 """
 from __future__ import annotations
@@ -75,9 +75,9 @@ class PipelinePredictor:
             write_png(path, np.ascontiguousarray(image))
             values = self.run_stages(path)
         self.last = values
-        tex = np.asarray(values[self.texture_stage], np.float32) / 255.0
-        return (np.asarray(values["geometry"]["vertices"], np.float32), tex,
-                np.asarray(values["fur"]["offsets"], np.float32), np.asarray(values["fur"]["density"], np.float32))
+        tex = np.asarray(values[self.texture_stage].rgb, np.float32) / 255.0
+        return (np.asarray(values["geometry"].vertices, np.float32), tex,
+                np.asarray(values["fur"].offsets, np.float32), np.asarray(values["fur"].density, np.float32))
 
     def predict(self, image: np.ndarray, sample: EvalSample | None) -> Prediction:
         verts, tex, off, den = self.predict_raw(image)

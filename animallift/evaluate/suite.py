@@ -189,12 +189,11 @@ def _add_set_level(res: EvalResult, optional) -> None:
 
 
 def _photo_label(name: str, recognize) -> str:
-    """A photo's sheet label: its file name and, when the pipeline recognised it, the species and top breed."""
+    """A photo's sheet label: its file name and, when the pipeline recognised it (``recognize``: its
+    Recognition), the species and top breed."""
     if recognize is None:
         return name
-    from animallift.recognize.recognition import Recognition
-
-    info = Recognition.from_arrays(recognize).summary()
+    info = recognize.summary()
     breed = info["breeds"][0]["breed"] if info.get("breeds") else "?"
     return f"{name}  {info['species']} / {breed} ({info['confidence']:.2f})"
 

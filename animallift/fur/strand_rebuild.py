@@ -7,49 +7,53 @@ shares the template's topology, the same (face, barycentric) puts the root on th
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
+from animallift.fields import array, param
+
 @dataclass(frozen=True)
 class StrandRebuildConfig:
-    """Parameters of the rebuild (hashed by the strand_rebuild stage)."""
-    root_width: float = 0.0006
-    """strand width at the root, metres (USD ``widths`` are diameters)."""
-    tip_ratio: float = 0.1
-    """tip width as a fraction of the root width (linear taper)."""
+    """Parameters of the rebuild and of its rigid root skin: the strand_rebuild stage's params."""
+    root_width: float = param(0.0006, "strand width at the root, metres (USD widths are diameters)", gt=0.0,
+                              le=0.05)
+    tip_ratio: float = param(0.1, "tip width as a fraction of the root width", ge=0.0, le=1.0)
+    skin_influences: int = param(4, "joints per strand in the rigid root skinning (a root blends at most the 12 "
+                                    "joints of its face's 3 corners)", ge=1, le=12)
 
 
 @dataclass(frozen=True)
 class Strands:
-    """Guide strands, all with P = S points, in the order of their UV cells (row-major).
-
-    points:      float32 [M,P,3] canonical frame, metres; points[:, 0] is the root, on the mesh surface.
-    widths:      float32 [M,P] metres, tapering root → tip.
-    root_uv:     float32 [M,2] UV of the root (contracts.md UV convention).
-    child_count: int32 [M] child strands each guide stands for (≥ 0).
-    face:        int64 [M] mesh face holding the root; bary: float32 [M,3] its barycentric coordinates.
-    cell:        int64 [M,2] (row, col) of the UV cell each guide came from.
-    """
-    points: np.ndarray
-    widths: np.ndarray
-    root_uv: np.ndarray
-    child_count: np.ndarray
-    face: np.ndarray
-    bary: np.ndarray
-    cell: np.ndarray
+    """Guide strands, all with P = S points, in the order of their UV cells (row-major)."""
+    points: np.ndarray = array("float32", "M", "P", 3, doc="canonical frame, metres; points[:, 0] is the root, "
+                                                           "on the mesh surface")
+    widths: np.ndarray = array("float32", "M", "P", doc="metres, tapering root → tip")
+    root_uv: np.ndarray = array("float32", "M", 2, doc="UV of the root (contracts.md UV convention)")
+    child_count: np.ndarray = array("int32", "M", doc="child strands each guide stands for (≥ 0)")
+    face: np.ndarray = array("int64", "M", doc="mesh face holding the root")
+    bary: np.ndarray = array("float32", "M", 3, doc="barycentric coordinates of the root in its face")
+    cell: np.ndarray = array("int64", "M", 2, doc="(row, col) of the UV cell each guide came from")
 
     def __len__(self) -> int:
         return int(self.points.shape[0])
 
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        """The fields as plain arrays (for an npz codec: ``np.savez(f, **s.to_arrays())``)."""
-        return {name: getattr(self, name) for name in self.__dataclass_fields__}
 
-    @classmethod
-    def from_arrays(cls, arrays) -> "Strands":
-        """Inverse of :meth:`to_arrays` (accepts an ``np.load(..., allow_pickle=False)`` result)."""
-        return cls(**{name: np.asarray(arrays[name]) for name in cls.__dataclass_fields__})
+@dataclass(frozen=True)
+class SkinnedStrands(Strands):
+    """Strands with their rigid per-strand root skin (:func:`root_skin_weights`): the strand_rebuild stage's
+    output."""
+    skin_indices: np.ndarray = array("int32", "M", "K")
+    skin_weights: np.ndarray = array("float32", "M", "K")
+
+    @property
+    def strands(self) -> Strands:
+        return Strands(**{f.name: getattr(self, f.name) for f in dataclasses.fields(Strands)})
+
+    @property
+    def root_skin(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.skin_indices, self.skin_weights
 
 
 def taper_widths(root_width: np.ndarray | float, points_per_strand: int, tip_ratio: float = 0.1) -> np.ndarray:

@@ -8,10 +8,12 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from animallift.canon.morphology import SPECIES
+from animallift.fields import array, param
 
 LOW_MASS_WARNING = ("no dog, cat, fox, wolf, bear or lion recognised in the photo (animal mass {mass:.2f}); "
                     "the asset is the closest species ({species}); set recognize.species=NAME to choose one")
@@ -26,45 +28,51 @@ small mask can flag (:mod:`animallift.photo.mask_doubts`)."""
 
 @dataclass(frozen=True)
 class RecognizeConfig:
-    """How the photo is read (the recognize stage's params map onto this)."""
-    species: str = ""
-    """user override of the species ("" = recognised)."""
-    bbox: tuple[float, float, float, float] | str | None = None
-    """user crop box x0, y0, x1, y1 in pixels of the upright photo, or "frac:x0,y0,x1,y1" in fractions of the
-    frame (None = found); :func:`animallift.preprocess.check_bbox`."""
-    margin: float = 0.08
-    """border added around the animal box on each side, as a fraction of its longer side."""
-    flip: bool = True
-    """also classify the mirrored views."""
-    whole_frame: bool = True
-    """also classify the whole frame (ImageNet protocol), not only the animal crop."""
-    min_animal_mass: float = 0.25
-    """below this animal mass the result carries a warning (the species is still the closest one)."""
-    mask_method: str = "salient"
-    """:attr:`animallift.photo.mask.MaskConfig.method` of the found mask ("salient" or "grabcut")."""
+    """How the photo is read: the recognize stage's params (``--set recognize.NAME=value``)."""
+    species: Literal["", "dog", "cat", "fox", "wolf", "bear", "lion"] = param(
+        "", "species of the asset; \"\": recognised from the photo")
+    bbox: tuple[float, float, float, float] | str | None = param(
+        None, "animal box: [x0,y0,x1,y1] in pixels of the upright photo, or frac:x0,y0,x1,y1 in fractions of "
+              "the frame (0..1); each side >= 32 px; null: the alpha mask, else found")
+    margin: float = param(0.08, "border around the animal box, as a fraction of its longer side", ge=0.0, le=4.0)
+    flip: bool = param(True, "also classify the mirrored views")
+    whole_frame: bool = param(True, "also classify the whole frame, not only the animal crop")
+    mask: Literal["salient", "grabcut"] = param(
+        "salient", "animal mask: salient-object net blobs the classifier points at, or CAM-seeded GrabCut")
+    min_animal_mass: float = param(0.25, "below this share of dog/cat/fox/wolf/bear/lion classes the run warns "
+                                         "that no such animal was recognised", ge=0.0, le=1.0)
+
+    def __post_init__(self):
+        if isinstance(self.bbox, str):  # the fractions' syntax is checked with the pipeline file, before any photo
+            from animallift.errors import InputError
+            from animallift.preprocess import parse_fraction_bbox
+
+            try:
+                parse_fraction_bbox(self.bbox)
+            except InputError as exc:  # the params check turns a ValueError into the SpecError naming the param
+                raise ValueError(str(exc)) from None
 
 
 @dataclass(frozen=True)
 class Recognition:
     """The recognize stage's artifact.
 
-    species_probs float32 [6] over canon.morphology.SPECIES (sums to 1); breed_probs float32 [B] over
-    canon.breeds.load_breeds() order (sums to 1 within the recognised species); top5 int64 [5] ImageNet class
-    ids with top5_probs float32 [5]; animal_mass: weighted probability of our species' classes in [0,1];
-    crop_box int64 [4] square x0, y0, x1, y1 in photo pixels (may extend past the photo; margin included) — the
-    square every model stage sees; animal_box float32 [4] the tight animal box; mask uint8 [H,W] animal
-    mask of the photo (255 = animal); overridden: the species came from the user.
+    species_probs over canon.morphology.SPECIES (sums to 1); breed_probs over canon.breeds.load_breeds() order
+    (sums to 1 within the recognised species); top5 ImageNet class ids with top5_probs; animal_mass: weighted
+    probability of our species' classes in [0,1]; crop_box square x0, y0, x1, y1 in photo pixels (may extend
+    past the photo; margin included) — the square every model stage sees; animal_box the tight animal box; mask
+    animal mask of the photo (255 = animal); overridden: the species came from the user.
     """
-    species_probs: np.ndarray
-    breed_probs: np.ndarray
-    top5: np.ndarray
-    top5_probs: np.ndarray
-    animal_mass: float
-    crop_box: np.ndarray
-    animal_box: np.ndarray
-    mask: np.ndarray
-    overridden: bool
-    min_animal_mass: float
+    species_probs: np.ndarray = array("float32", 6)
+    breed_probs: np.ndarray = array("float32", "B")
+    top5: np.ndarray = array("int64", 5)
+    top5_probs: np.ndarray = array("float32", 5)
+    animal_mass: float = array("float32")
+    crop_box: np.ndarray = array("int64", 4)
+    animal_box: np.ndarray = array("float32", 4)
+    mask: np.ndarray = array("uint8", "H", "W", doc="255 = animal, photo pixels")
+    overridden: bool = array("bool")
+    min_animal_mass: float = array("float32")
 
     @property
     def species(self) -> str:
@@ -111,24 +119,6 @@ class Recognition:
 
         table = load_breeds()
         return [(table[i].id, round(float(self.breed_probs[i]), 4)) for i in self.likeliest_breeds(k)]
-
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        return {"species_probs": self.species_probs.astype(np.float32),
-                "breed_probs": self.breed_probs.astype(np.float32), "top5": self.top5.astype(np.int64),
-                "top5_probs": self.top5_probs.astype(np.float32),
-                "animal_mass": np.float32(self.animal_mass), "crop_box": self.crop_box.astype(np.int64),
-                "animal_box": self.animal_box.astype(np.float32), "mask": self.mask.astype(np.uint8),
-                "overridden": np.bool_(self.overridden), "min_animal_mass": np.float32(self.min_animal_mass)}
-
-    @classmethod
-    def from_arrays(cls, a: dict[str, np.ndarray]) -> "Recognition":
-        def scalar(k):  # stored as 0-d arrays; a codec may hand them back with shape (1,)
-            return np.asarray(a[k]).reshape(-1)[0]
-
-        return cls(np.asarray(a["species_probs"]), np.asarray(a["breed_probs"]), np.asarray(a["top5"]),
-                   np.asarray(a["top5_probs"]), float(scalar("animal_mass")), np.asarray(a["crop_box"]),
-                   np.asarray(a["animal_box"]), np.asarray(a["mask"]), bool(scalar("overridden")),
-                   float(scalar("min_animal_mass")))
 
     def summary(self) -> dict:
         """What reaches the user (asset.json, SkelRoot customData)."""
@@ -194,9 +184,10 @@ def recognize(image, config: RecognizeConfig = RecognizeConfig()) -> Recognition
         species_probs = np.eye(len(SPECIES), dtype=np.float32)[SPECIES.index(config.species)]
     species = SPECIES[int(np.argmax(species_probs))]
     top = np.argsort(-probs, kind="stable")[:5]
-    return Recognition(species_probs, breed_probabilities(probs, species), top.astype(np.int64),
-                       probs[top].astype(np.float32), mass, crop, np.asarray(box, np.float32), mask, overridden,
-                       config.min_animal_mass)
+    return Recognition(np.asarray(species_probs, np.float32),
+                       np.asarray(breed_probabilities(probs, species), np.float32), top.astype(np.int64),
+                       probs[top].astype(np.float32), float(mass), np.asarray(crop, np.int64),
+                       np.asarray(box, np.float32), np.asarray(mask, np.uint8), overridden, config.min_animal_mass)
 
 
 def _locate(image, config: RecognizeConfig):
@@ -213,5 +204,5 @@ def _locate(image, config: RecognizeConfig):
         soft, _ = refine_mask(image.rgb, seed)
         soft = soft * seed
         return (x0, y0, x1, y1), np.rint(np.clip(soft, 0, 1) * 255).astype(np.uint8)
-    found = animal_mask(image.rgb, alpha=image.mask, config=MaskConfig(method=config.mask_method))
+    found = animal_mask(image.rgb, alpha=image.mask, config=MaskConfig(method=config.mask))
     return found.box, np.rint(np.clip(found.mask, 0, 1) * 255).astype(np.uint8)

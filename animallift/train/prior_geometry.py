@@ -101,7 +101,6 @@ def extract_features(data: Path, split: str, path: Path, pipeline: Path | None =
 
     from animallift.evaluate.data import EvalDataset
     from animallift.evaluate.pipeline_predictor import PipelinePredictor
-    from animallift.recognize.recognition import Recognition
     from animallift.recognize.shape_prior import coefficient_fit, prior_inputs
     from animallift.stages._model import encoder_output, load_model
     from animallift.train.dataset import check_template_digest
@@ -143,8 +142,7 @@ def extract_features(data: Path, split: str, path: Path, pipeline: Path | None =
             img = Path(tmp) / "render.png"
             write_png(img, sample.image)
             values = predictor.run_stages(img)
-        rec = Recognition.from_arrays(values["recognize"])
-        row = prior_inputs(model, fit, encoder_output(values["encode"]), rec, geo.breed_top_k)
+        row = prior_inputs(model, fit, encoder_output(values["encode"]), values["recognize"], geo.breed_top_k)
         row["target"] = fit(sample.vertices).astype(np.float32)[None]
         row["species"] = np.array([SPECIES.index(sample.species)], np.int64)
         rows[sid] = row

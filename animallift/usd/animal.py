@@ -9,8 +9,13 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from animallift.fur.strand_rebuild import SkinnedStrands
+    from animallift.parts import Geometry, Texture
 
 # Joints per strand root when a derived asset is written. A root skinned as a point with its face's blended
 # weights cannot follow the linear triangle exactly (the blend is bilinear); keeping every joint of the blend
@@ -52,18 +57,19 @@ class AnimalAsset:
     up_axis: str = "Y"
 
     @classmethod
-    def from_prediction(cls, template, *, vertices: np.ndarray, joints: np.ndarray, texture: np.ndarray,
-                        strands, root_skin, custom_data: dict, up_axis: str = "Y") -> "AnimalAsset":
+    def from_prediction(cls, template, *, geometry: Geometry, texture: Texture, strands: SkinnedStrands | None,
+                        custom_data: dict, up_axis: str = "Y") -> "AnimalAsset":
         """The asset of a prediction on the canonical ``template`` (its topology, UV layout, rig and skin
-        weights): the geometry stage's vertices and joints, the texture stage's sRGB texture (uint8 or float
-        [H,W,3]), the strand_rebuild stage's strands and per-strand root skin, the recognizer's summary."""
+        weights) from the stages' typed parts: the geometry stage's mesh, the texture stage's sRGB texture, the
+        strand_rebuild stage's strands with their per-strand root skin, and the recognizer's summary."""
         from animallift.canon.skeleton import JOINT_NAMES, PARENTS
 
-        return cls(vertices=vertices, normals=None, faces=template.faces, uv=template.uv,
-                   uv_faces=template.uv_faces, joints=joints, joint_names=tuple(JOINT_NAMES),
+        return cls(vertices=geometry.vertices, normals=None, faces=template.faces, uv=template.uv,
+                   uv_faces=template.uv_faces, joints=geometry.joints, joint_names=tuple(JOINT_NAMES),
                    parents=tuple(PARENTS), skin_indices=template.skin_indices, skin_weights=template.skin_weights,
-                   texture=texture, texture_path=None, strands=strands, root_skin=root_skin,
-                   custom_data=dict(custom_data), up_axis=up_axis)
+                   texture=texture.rgb, texture_path=None, strands=None if strands is None else strands.strands,
+                   root_skin=None if strands is None else strands.root_skin, custom_data=dict(custom_data),
+                   up_axis=up_axis)
 
     def replace(self, **changes) -> "AnimalAsset":
         return dataclasses.replace(self, **changes)

@@ -84,7 +84,7 @@ def test_truncated_payload_is_recomputed(make_spec, store, image):
 def test_same_size_corruption_found_on_load_and_recomputed(make_spec, store, image, toy_log):
     res = runner.run(make_spec(), [str(image)], store)
     key = res[0].records["texture_flow"].key
-    f = store.entry_dir("texture_flow", key) / "data.safetensors"
+    f = store.entry_dir("texture_flow", key) / "data.npz"
     data = bytearray(f.read_bytes())
     data[-1] ^= 0xFF  # same size: only the digest can tell
     f.write_bytes(bytes(data))
@@ -120,11 +120,14 @@ def test_failing_image_does_not_lose_the_other(make_spec, store, image, tmp_path
 def test_store_put_race_first_rename_wins(store):
     from animallift.engine.keys import key_of
 
+    import numpy as np
+    from engine_toy import Mesh
+
     key = key_of({"x": 1})
-    e1, won1 = store.put("geometry", key, {"v": __import__("numpy").zeros(3)}, {"codec": "npz"})
-    e2, won2 = store.put("geometry", key, {"v": __import__("numpy").ones(3)}, {"codec": "npz"})
+    e1, won1 = store.put("geometry", key, Mesh(np.zeros((1, 3), np.float32)), {"codec": "arrays"})
+    e2, won2 = store.put("geometry", key, Mesh(np.ones((1, 3), np.float32)), {"codec": "arrays"})
     assert won1 and not won2 and e1.path == e2.path
-    assert store.load(e2)["v"].tolist() == [0, 0, 0]  # the loser uses the winner's value
+    assert store.load(e2, Mesh).vertices.tolist() == [[0, 0, 0]]  # the loser uses the winner's value
     assert not list(store.leftovers())
 
 

@@ -1,63 +1,90 @@
-"""Declared stage outputs: checked on every call, before anything is stored."""
+"""Stage outputs are typed: the return annotation's dataclass fields are the contract, checked on every call."""
 import re
 from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
-from animallift.engine.contract import check_outputs, out
+from animallift.engine.contract import check_outputs
 from animallift.engine.errors import DeclarationError, StageOutputError
 from animallift.engine.stage import StageContext, declare, default_registry
-
-CONTRACT = {"vertices": out("float32", "N", 3), "joints": out("float32", 35, 3),
-            "gate": out("float32", 1, optional=True), "maps": out("float32", "N", ...)}
+from animallift.fields import array, array_spec
 
 
-def _ok():
-    return {"vertices": np.zeros((10, 3), np.float32), "joints": np.zeros((35, 3), np.float32),
-            "maps": np.zeros((10, 4, 2), np.float32)}
+@dataclass(frozen=True)
+class Out:
+    vertices: np.ndarray = array("float32", "N", 3)
+    joints: np.ndarray = array("float32", 35, 3)
+    maps: np.ndarray = array("float32", "N", ...)
+    gate: np.ndarray | None = array("float32", 1, optional=True)
 
 
-@pytest.mark.parametrize("change, words", [
-    (lambda v: v.update(vertices=v["vertices"].astype(np.float64)), "float64"),
-    (lambda v: v.update(joints=np.zeros((34, 3), np.float32)), "[34, 3]"),
-    (lambda v: v.update(maps=np.zeros((11, 4), np.float32)), "N = 11"),
-    (lambda v: v.pop("joints"), "'joints'"),
-    (lambda v: v.update(extra=np.zeros(1)), "undeclared output(s) extra"),
-    (lambda v: v.update(vertices=np.zeros((10,), np.float32)), "shape [10]"),
+def _ok(**changes):
+    v = {"vertices": np.zeros((10, 3), np.float32), "joints": np.zeros((35, 3), np.float32),
+         "maps": np.zeros((10, 4, 2), np.float32)}
+    return Out(**{**v, **changes})
+
+
+@pytest.mark.parametrize("changes, words", [
+    ({"vertices": np.zeros((10, 3), np.float64)}, "float64"),
+    ({"joints": np.zeros((34, 3), np.float32)}, "[34, 3]"),
+    ({"maps": np.zeros((11, 4), np.float32)}, "N = 11"),
+    ({"joints": None}, "'joints'"),
+    ({"vertices": np.zeros((10,), np.float32)}, "shape [10]"),
 ])
-def test_a_broken_output_is_named(change, words):
-    check_outputs("g", CONTRACT, _ok())  # optional key absent, ... takes any trailing dims
-    value = _ok()
-    change(value)
+def test_a_broken_output_is_named(changes, words):
+    check_outputs("g", Out, _ok())  # optional field absent, ... takes any trailing dims
     with pytest.raises(StageOutputError, match=re.escape(words)):
-        check_outputs("g", CONTRACT, value)
+        check_outputs("g", Out, _ok(**changes))
+    with pytest.raises(StageOutputError, match="returned dict, declared Out"):
+        check_outputs("g", Out, {"vertices": 1})
 
 
-def test_declaration_checks_every_call_and_the_contract_kind(tmp_path):
-    @dataclass(frozen=True)
-    class P:
-        pass
+@dataclass(frozen=True)
+class P:
+    pass
 
-    def fn(p, *, encode):
+
+def test_declaration_reads_the_signature_and_checks_every_call(tmp_path):
+    def fn(p: P, *, encode: Out) -> Out:
         return encode
 
-    decl = declare(stage="geometry", implementation="toy", version="1", inputs=("encode",), params=P,
-                   codec="npz", fn=fn, outputs=CONTRACT)
+    decl = declare(stage="geometry", implementation="toy", version="1", fn=fn)
+    assert decl.params is P and decl.inputs == ("encode",) and decl.output is Out and decl.codec == "arrays"
     ctx = StageContext("geometry", "k", tmp_path)
-    assert decl(P(), {"encode": _ok()}, ctx)["joints"].shape == (35, 3)
+    assert decl(P(), {"encode": _ok()}, ctx).joints.shape == (35, 3)
     with pytest.raises(StageOutputError):
-        decl(P(), {"encode": {**_ok(), "joints": np.zeros(3, np.float32)}}, ctx)
-    with pytest.raises(DeclarationError, match="one out"):
-        declare(stage="texture", implementation="toy2", version="1", inputs=("encode",), params=P,
-                codec="image", fn=fn, outputs=CONTRACT)
-    with pytest.raises(DeclarationError, match="not a numpy dtype"):
-        out("floaty", 3)
+        decl(P(), {"encode": _ok(joints=np.zeros(3, np.float32))}, ctx)
 
 
-def test_every_array_stage_declares_its_outputs():
+def test_a_declaration_without_types_is_refused():
+    def untyped(p: P, *, encode):
+        return encode
+
+    def dict_out(p: P, *, encode) -> dict:
+        return encode
+
+    def no_params(p, *, encode) -> Out:
+        return encode
+
+    @dataclass(frozen=True)
+    class Loose:
+        v: np.ndarray = None
+
+    def loose(p: P, *, encode) -> Loose:
+        return encode
+
+    for fn, words in ((untyped, "annotate fn's return type"), (dict_out, "frozen dataclass of arrays"),
+                      (no_params, "params class"), (loose, "declare its dtype and shape")):
+        with pytest.raises(DeclarationError, match=re.escape(words)):
+            declare(stage="geometry", implementation="toy", version="1", fn=fn)
+    with pytest.raises(ValueError, match="not a numpy dtype"):
+        array_spec("floaty", 3)
+
+
+def test_every_stage_returns_a_typed_output():
     reg = default_registry()
     for name in reg.names():
         decl = reg.get(name)
-        if decl.codec != "directory":
-            assert decl.outputs is not None, f"{name} declares no outputs"
+        assert isinstance(decl.output, type), f"{name} has no typed output"
+        assert all(isinstance(t, type) for t in decl.input_types), f"{name} has an untyped input"

@@ -1,10 +1,14 @@
 """Golden cache keys (a change of the key recipe must be a deliberate diff) and codec round-trips."""
+import dataclasses
+from dataclasses import dataclass
+
 import numpy as np
 import pytest
 
-from animallift.engine.codecs import CODECS, DirectoryArtifact
+from animallift.engine.codecs import CODECS, DirectoryArtifact, normalize
 from animallift.engine.errors import DeclarationError
 from animallift.engine.keys import KEY_SCHEMA, canonical_json, code_digest, key_ingredients, key_of
+from animallift.fields import array
 
 GOLDEN_INGREDIENTS = dict(stage="texture_flow", implementation="model_texture_flow", version="1",
                           code="c0de" * 16, params={"steps": 50, "cfg_scale": 3.0, "seed": 0},
@@ -13,12 +17,12 @@ GOLDEN_INGREDIENTS = dict(stage="texture_flow", implementation="model_texture_fl
 
 def test_golden_key():
     ing = key_ingredients(**GOLDEN_INGREDIENTS)
-    assert KEY_SCHEMA == 3
+    assert KEY_SCHEMA == 4
     assert canonical_json(ing) == (
         '{"code":"' + "c0de" * 16 + '","files":{"checkpoint":"","weights":"' + "cd" * 32 + '"},'
         '"implementation":"model_texture_flow","params":{"cfg_scale":3.0,"seed":0,"steps":50},'
-        '"schema":3,"stage":"texture_flow","upstream":{"encode":"' + "ab" * 32 + '"},"version":"1"}')
-    assert key_of(ing) == "cf711a40a11346338b6c813a08e086ada738eda216e22990a238c5912f84462a"
+        '"schema":4,"stage":"texture_flow","upstream":{"encode":"' + "ab" * 32 + '"},"version":"1"}')
+    assert key_of(ing) == "a0c30e1af1400b9eaaa58ea86349094912593ea83455dbc4b2634572a72f0919"
 
 
 def test_key_is_order_independent_and_sensitive():
@@ -50,37 +54,52 @@ def test_code_digest_does_not_import():
         code_digest(("animallift.nope",))
 
 
-@pytest.mark.parametrize("codec,value", [
-    ("npz", {"a": np.arange(6, dtype=np.float32).reshape(2, 3), "b": np.array([True, False])}),
-    ("safetensors", {"z": np.linspace(0, 1, 12, dtype=np.float32).reshape(3, 4)}),
-    ("json", {"x": [1, 2.5, "s"], "y": None}),
-    ("image", (np.arange(4 * 5 * 3) % 256).astype(np.uint8).reshape(4, 5, 3)),
-    ("image", np.linspace(-1, 4, 4 * 5, dtype=np.float32).reshape(4, 5)),
-    ("image", (np.arange(4 * 5 * 4) * 911 % 65536).astype(np.uint16).reshape(4, 5, 4)),
-])
-def test_codec_round_trip_and_determinism(tmp_path, codec, value):
-    c = CODECS[codec]
+@dataclass(frozen=True)
+class Sample:
+    a: np.ndarray = array("float32", 2, 3)
+    b: np.ndarray = array("bool", "N")
+    mass: float = array("float32")
+    flag: bool = array("bool")
+    gate: np.ndarray | None = array("float32", 1, optional=True)
+    name: str = "x"
+    sizes: tuple[int, ...] = (1, 2)
+
+
+def _sample(**changes) -> Sample:
+    base = Sample(np.arange(6, dtype=np.float32).reshape(2, 3), np.array([True, False]), 0.1, True)
+    return dataclasses.replace(base, **changes)
+
+
+def test_arrays_codec_round_trip_and_determinism(tmp_path):
+    c = CODECS["arrays"]
+    value = _sample(gate=np.array([0.5], np.float32))
     outs = []
     for i in range(2):
         d = tmp_path / f"e{i}"
         d.mkdir()
         meta = c.save(value, d)
-        back = c.load(d, meta)
-        if isinstance(value, dict) and codec != "json":
-            assert set(back) == set(value)
-            for k in value:
-                assert back[k].dtype == value[k].dtype and np.array_equal(back[k], value[k])
-        elif codec == "json":
-            assert back == value
-        else:
-            assert back.dtype == value.dtype and back.shape == value.shape and np.array_equal(back, value)
+        back = c.load(d, meta, Sample)
+        assert isinstance(back, Sample) and back.name == "x" and back.sizes == (1, 2)
+        for k in ("a", "b", "gate"):
+            assert getattr(back, k).dtype == getattr(value, k).dtype and np.array_equal(getattr(back, k),
+                                                                                        getattr(value, k))
+        assert back.mass == float(np.float32(0.1)) and isinstance(back.mass, float) and back.flag is True
+        assert c.load(d, meta)["mass"].dtype == np.float32  # without the class: the stored fields as a dict
         outs.append(sorted((f.name, f.read_bytes()) for f in d.iterdir()))
     assert outs[0] == outs[1]  # same value -> same bytes
+    assert sorted(n for n, _ in outs[0]) == ["data.json", "data.npz"]
 
 
-def test_npz_rejects_object_arrays(tmp_path):
+def test_arrays_codec_leaves_out_an_absent_optional_field(tmp_path):
+    c = CODECS["arrays"]
+    back = c.load(tmp_path, c.save(_sample(), tmp_path), Sample)
+    assert back.gate is None
+    assert normalize(_sample()).mass == back.mass  # a computed value reads as the stored one
+
+
+def test_arrays_codec_rejects_object_arrays(tmp_path):
     with pytest.raises(DeclarationError, match=r"dtype object; only bool/int/float"):
-        CODECS["npz"].save({"a": np.array([{"x": 1}], dtype=object)}, tmp_path)
+        CODECS["arrays"].save(_sample(b=np.array([{"x": 1}], dtype=object)), tmp_path)
 
 
 def test_directory_codec_moves_tree(tmp_path):

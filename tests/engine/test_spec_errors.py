@@ -76,8 +76,12 @@ def test_cycle(registry):
         reg.add(d)
     # an encode that consumes geometry: encode -> geometry -> encode
     e = DECLS[0]
-    reg.add(declare(stage="encode", implementation="toy_encode2", version="1", inputs=("geometry",),
-                    params=e.params, codec="npz", code=e.code, fn=lambda p, *, geometry: geometry))
+    from engine_toy import EncodeP, Features, Mesh
+
+    def encode2(p: EncodeP, *, geometry: Mesh) -> Features:
+        return Features(geometry.vertices[:, 0])
+
+    reg.add(declare(stage="encode", implementation="toy_encode2", version="1", code=e.code, fn=encode2))
     data = copy.deepcopy(toy_pipeline())
     data["stages"]["encode"] = {"implementation": "toy_encode2", "inputs": ["geometry"]}
     with pytest.raises(SpecError, match=r"stages: cycle (encode → geometry → encode|geometry → encode → geometry)"):

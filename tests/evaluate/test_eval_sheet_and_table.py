@@ -40,5 +40,5 @@ def test_photo_label_names_the_recognised_species_and_breed():
                       np.arange(5, dtype=np.int64), np.full(5, 0.2, np.float32), np.float32(0.9),
                       np.array([0, 0, 10, 10], np.int64), np.array([0, 0, 10, 10], np.float32),
                       np.zeros((10, 10), np.uint8), False, np.float32(0.25))
-    label = _photo_label("a.jpg", rec.to_arrays())
+    label = _photo_label("a.jpg", rec)
     assert label.startswith(f"a.jpg  cat / {table[k].id}")

@@ -62,16 +62,17 @@ def test_usd_photo_clip_reprojects_to_the_recorded_iou(scene, fitted, tmp_path):
     from pxr import Gf, Usd, UsdGeom, UsdSkel
 
     from animallift.fit.report import photo_fit_summary
+    from animallift.parts import CameraFit, Geometry, Texture
     from animallift.usd.animal import AnimalAsset, photo_clip
 
     mask, _ = scene
     t = load_template()
-    asset = AnimalAsset.from_prediction(t, vertices=t.vertices, joints=t.joints,
-                                        texture=np.full((8, 8, 3), 128, np.uint8), strands=None, root_skin=None,
+    asset = AnimalAsset.from_prediction(t, geometry=Geometry(t.vertices, t.joints),
+                                        texture=Texture(np.full((8, 8, 3), 128, np.uint8)), strands=None,
                                         custom_data={"species": "dog"}, up_axis="Y")
     written = asset.write(tmp_path / "animal.usda", clips=(photo_clip(fitted.pose, fitted.trans),))
-    summary = photo_fit_summary({"image_size": np.array(fitted.image_size), "K": fitted.K,
-                                 "canonical_to_camera": fitted.world_to_camera, "iou": np.float32(fitted.iou)}, "Y")
+    summary = photo_fit_summary(CameraFit(np.array(fitted.image_size), fitted.K, fitted.world_to_camera,
+                                          float(fitted.iou), fitted.pose, fitted.trans), "Y")
     assert summary["iou"] == pytest.approx(fitted.iou, abs=1e-4) and summary["image_size"] == [RES, RES]
 
     stage = Usd.Stage.Open(str(written.path))

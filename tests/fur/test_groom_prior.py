@@ -49,7 +49,7 @@ def test_fur_stage_follows_a_sure_reading_and_not_with_groom_prior_zero(tmp_path
     img = "examples/chelsea_cat.png"
 
     def fur(*sets):
-        return PipelinePredictor(overrides=sets, outputs=("fur",)).run_stages(img)["fur"]["offsets"]
+        return PipelinePredictor(overrides=sets, outputs=("fur",)).run_stages(img)["fur"].offsets
 
     head = fur("recognize.species=lion", "fur.groom_prior=0")
     lion = fur("recognize.species=lion")  # set by the user: confidence 1, the lion's groom
@@ -67,8 +67,8 @@ def test_fur_stage_density_follows_the_bodys_skin_area(template):
     per = {}
     for sp in ("cat", "bear"):
         out = PipelinePredictor(overrides=(f"recognize.species={sp}",), outputs=("fur", "geometry")).run_stages(img)
-        v = out["geometry"]["vertices"]
-        dens = out["fur"]["density"]
+        v = out["geometry"].vertices
+        dens = out["fur"].density
         valid = template.uv_cell_lookup(dens.shape[0])[2]
         per[sp] = measure(v, template.faces, int(valid.sum()), int(np.rint(np.maximum(dens, 0)).sum()))
     assert per["bear"].skin_cm2 > 4 * per["cat"].skin_cm2

@@ -150,10 +150,14 @@ def test_vectorised_speed(animal):
 
 
 def test_strands_roundtrip_through_npz(tmp_path, animal, lookup, maps):
+    import dataclasses
+
+    from animallift.engine.codecs import CODECS
+    from animallift.engine.contract import check_outputs
     from animallift.fur.strand_rebuild import Strands
     s = rebuild_strands(lookup, animal.vertices, animal.faces, *maps)
-    np.savez(tmp_path / "s.npz", **s.to_arrays())
-    with np.load(tmp_path / "s.npz", allow_pickle=False) as f:
-        back = Strands.from_arrays(f)
-    for name, value in s.to_arrays().items():
-        assert np.array_equal(getattr(back, name), value) and getattr(back, name).dtype == value.dtype
+    check_outputs("strands", Strands, s)  # the fields keep their declared dtypes and shapes
+    back = CODECS["arrays"].load(tmp_path, CODECS["arrays"].save(s, tmp_path), Strands)
+    for f in dataclasses.fields(Strands):
+        value = getattr(s, f.name)
+        assert np.array_equal(getattr(back, f.name), value) and getattr(back, f.name).dtype == value.dtype

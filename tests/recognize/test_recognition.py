@@ -102,11 +102,16 @@ def test_no_animal_gives_the_closest_species_with_a_warning(tmp_path):
     assert rec.summary()["warning"] == rec.warning
 
 
-def test_arrays_round_trip(cat_on_canvas):
+def test_arrays_round_trip(cat_on_canvas, tmp_path):
+    from animallift.engine.codecs import CODECS, normalize
+    from animallift.engine.contract import check_outputs
+
     rec = recognize(load_image(cat_on_canvas))
-    back = Recognition.from_arrays({k: np.asarray(v).reshape(-1) if np.ndim(v) == 0 else v
-                                    for k, v in rec.to_arrays().items()})  # codecs may return scalars as [1]
-    assert back.summary() == rec.summary()
+    check_outputs("recognize", Recognition, rec)  # every field keeps its declared dtype and shape
+    codec = CODECS["arrays"]
+    back = codec.load(tmp_path, codec.save(rec, tmp_path), Recognition)
+    assert isinstance(back.animal_mass, float) and isinstance(back.overridden, bool)
+    assert back.summary() == normalize(rec).summary()  # the stored form is what every later stage reads
 
 
 def test_crop_square_pads_with_background():

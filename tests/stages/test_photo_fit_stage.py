@@ -10,7 +10,7 @@ pytest.importorskip("torch")
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _recognition(mask: np.ndarray) -> dict:
+def _recognition(mask: np.ndarray):
     from animallift.recognize.recognition import Recognition
 
     rows, cols = np.nonzero(mask)
@@ -21,7 +21,7 @@ def _recognition(mask: np.ndarray) -> dict:
 
     rec = Recognition(probs, np.zeros(len(load_breeds()), np.float32), np.arange(5), np.full(5, 0.2, np.float32),
                       1.0, box.astype(np.int64), box, mask, False, 0.25)
-    return rec.to_arrays()
+    return rec
 
 
 def test_stage_output_meets_its_declaration():
@@ -29,6 +29,7 @@ def test_stage_output_meets_its_declaration():
     from animallift.engine.stage import StageContext
     from animallift.fit.camera import project
     from animallift.fit.silhouette import hard_silhouette
+    from animallift.parts import Geometry
     from animallift.stages.photo_fit import DECLARATION, PhotoFitParams
 
     t = load_template()
@@ -40,22 +41,22 @@ def test_stage_output_meets_its_declaration():
     xy, z = project(t.vertices, K, M)
     mask = (hard_silhouette(xy, z, t.faces, 80, 96) * 255).astype(np.uint8)
     params = PhotoFitParams(res=48, steps=10, camera_steps=5, keep=1)
-    out = DECLARATION(params, {"recognize": _recognition(mask), "geometry": {"vertices": t.vertices,
-                                                                              "joints": t.joints}},
+    out = DECLARATION(params, {"recognize": _recognition(mask), "geometry": Geometry(t.vertices, t.joints)},
                       StageContext("photo_fit", "k", Path(".")))
-    assert list(out["image_size"]) == [96, 80]
-    assert 0.3 < float(out["iou"]) <= 1.0  # a short fit of an easy view
-    assert out["K"][0, 0] == pytest.approx(0.5 * 96 / np.tan(np.radians(55.0) / 2))
+    assert list(out.image_size) == [96, 80]
+    assert 0.3 < out.iou <= 1.0  # a short fit of an easy view
+    assert out.K[0, 0] == pytest.approx(0.5 * 96 / np.tan(np.radians(55.0) / 2))
 
 
 def test_usd_export_block_and_warning():
     from animallift.fit.report import LOW_IOU, fit_warning, photo_fit_summary
+    from animallift.parts import CameraFit
     from animallift.recognize.recognition import add_warnings
 
     M = np.eye(4)
     M[:3, 3] = [0.1, 0.2, 3.0]
-    fit = {"image_size": np.array([640, 480]), "K": np.diag([500.0, 500.0, 1.0]), "canonical_to_camera": M,
-           "iou": np.float32(0.42)}
+    fit = CameraFit(image_size=np.array([640, 480]), K=np.diag([500.0, 500.0, 1.0]), canonical_to_camera=M,
+                    iou=0.42, pose=np.zeros((35, 3), np.float32), trans=np.zeros(3, np.float32))
     s = photo_fit_summary(fit, "Y")
     assert set(s) == {"image_size", "K", "world_to_camera", "iou"} and s["image_size"] == [640, 480]
     # a USD Y-up point (x, y, z) is the canonical (x, -z, y): the matrix takes USD points to the same camera point

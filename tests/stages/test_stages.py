@@ -126,8 +126,8 @@ def test_a_descriptor_flow_reads_the_coat_under_the_mask(tmp_path):
                                  outputs=("texture_flow",))
         flows.append(pred.run_stages(tmp_path / f"{name}.png")["texture_flow"])
     red, blue = flows
-    assert red["descriptor"][21] > 20 and blue["descriptor"][22] < -20   # median a* (red), b* (blue)
-    assert red["z"].shape == blue["z"].shape == (4, 8, 8)
+    assert red.descriptor[21] > 20 and blue.descriptor[22] < -20   # median a* (red), b* (blue)
+    assert red.z.shape == blue.z.shape == (4, 8, 8)
 
 
 def test_recognition_reaches_usd_and_asset_json(real_run):

@@ -40,8 +40,8 @@ def test_train_prior_end_to_end_and_the_stage_uses_the_head(tmp_path, tiny, monk
     img = next((tiny / "samples").glob("*/image.png"))
     learned = PipelinePredictor(overrides=("geometry.shape_prior=learned", f"geometry.prior_head={run / 'final'}"),
                                 outputs=("geometry",)).run_stages(img)["geometry"]
-    assert learned["vertices"].shape == (len(learned["vertices"]), 3) and learned["prior_gate"].shape == (1,)
-    assert 0.0 < float(learned["prior_gate"][0]) < 1.0
+    assert learned.vertices.shape == (len(learned.vertices), 3) and learned.prior_gate.shape == (1,)
+    assert 0.0 < float(learned.prior_gate[0]) < 1.0
 
 
 def test_learned_without_a_head_is_one_clear_error(tmp_path, tiny):

@@ -2,6 +2,7 @@
 import numpy as np
 
 from animallift.canon.template import load_template
+from animallift.parts import Geometry, Texture
 from animallift.usd.animal import AnimalAsset
 from animallift.usd.read import read_asset
 
@@ -11,7 +12,7 @@ def test_from_prediction_round_trips_through_usd(tmp_path):
     v, joints = t.shape(np.zeros(len(t.shape_key_names)))
     tex = np.zeros((64, 64, 3), np.uint8)
     tex[..., 0] = 200
-    asset = AnimalAsset.from_prediction(t, vertices=v, joints=joints, texture=tex, strands=None, root_skin=None,
+    asset = AnimalAsset.from_prediction(t, geometry=Geometry(v, joints), texture=Texture(tex), strands=None,
                                         custom_data={"species": "cat", "confidence": 0.5})
     written = asset.write(tmp_path / "animal.usda")
     back = read_asset(written.path)
