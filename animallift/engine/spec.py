@@ -148,8 +148,8 @@ def _check_input_types(stages: dict[str, StageSpec]) -> None:
             got = stages[src].decl.output
             if not (isinstance(got, type) and issubclass(got, want)):
                 raise SpecError(f"stages.{name}.inputs.{inp}: stage {src!r} gives {got.__name__}, but "
-                                f"{st.implementation!r} takes a {want.__name__} there; bind {inp} to a stage that "
-                                f"gives a {want.__name__}")
+                                f"{st.implementation!r} takes {want.__name__} there; bind {inp} to a stage that "
+                                f"gives {want.__name__}")
 
 
 def parse_override(text: str) -> tuple[str, str, Any]:

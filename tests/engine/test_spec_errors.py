@@ -57,6 +57,10 @@ CASES = [
     ("schema version", lambda d: d.__setitem__("version", 2), r"version: expected 1, got 2"),
     ("self input", lambda d: d["stages"]["encode"].__setitem__("inputs", {"image": "encode"}),
      r"stages\.encode\.inputs\.image: stage cannot be its own input \(cycle encode → encode\)"),
+    ("input of another type", lambda d: d["stages"]["usd_export"].__setitem__(
+        "inputs", {"geometry": "geometry", "ae_decode": "geometry", "strand_rebuild": "strand_rebuild"}),
+     r"stages\.usd_export\.inputs\.ae_decode: stage 'geometry' gives Mesh, but 'toy_usd' takes Image there; "
+     r"bind ae_decode to a stage that gives Image"),
 ]
 
 
