@@ -23,36 +23,46 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from animallift.fields import param
+
 
 @dataclass(frozen=True)
 class FitConfig:
-    res: int = 96
-    """side of the working crop, pixels"""
-    margin: float = 0.15
-    """crop border around the mask box, as a fraction of its longer side"""
-    fov_deg: float = 55.0
-    """assumed field of view across the photo's longer side"""
-    poses: tuple[str, ...] = ("stand", "sit", "lie_sternal")
-    """pose-pool key poses tried as initialisation"""
-    azimuths: tuple[float, ...] = (90.0, -90.0, 45.0, -45.0, 135.0, -135.0, 0.0)
-    """camera azimuths tried (degrees; 90: the animal's left side, head towards image left)"""
-    elevation_deg: float = 10.0
-    keep: int = 2
-    """initialisations refined by a camera-only fit"""
-    camera_steps: int = 20
-    steps: int = 100
-    lr_camera: float = 0.02
-    lr_pose: float = 0.03
-    prior: float = 0.01
-    chamfer: float = 1.0
-    """weight of the 2D chamfer terms (crop pixels / crop side): projected vertices outside the mask pulled in by
-    its distance transform, mask pixels pulled towards their nearest projected vertex. The soft silhouette only
-    has gradients within a few sigma of an outline; these reach a leg that lies 10 pixels off."""
-    sigma: tuple[float, float] = (1.0, 0.5)
-    """soft-edge width in crop pixels, first and last step (coarse to fine)"""
-    seed: int = 0
-    iou_max_side: int = 512
-    """the recorded IoU is read on the photo grid shrunk to this longer side"""
+    """How the body is fitted: the photo_fit stage's params (``--set photo_fit.NAME=value``)."""
+    res: int = param(96, "side of the working crop around the mask, pixels", ge=16, le=512)
+    margin: float = param(0.15, "crop border around the mask box, as a fraction of its longer side", ge=0.0, le=2.0)
+    fov_deg: float = param(55.0, "assumed field of view across the photo's longer side, degrees", gt=1.0, lt=170.0)
+    poses: tuple[str, ...] = param(("stand", "sit", "lie_sternal"), "pose-pool key poses tried as initialisation")
+    azimuths: tuple[float, ...] = param((90.0, -90.0, 45.0, -45.0, 135.0, -135.0, 0.0),
+                                        "camera azimuths tried, degrees (90: the animal's left side, head towards "
+                                        "image left)", ge=-360.0, le=360.0)
+    elevation_deg: float = param(10.0, "camera elevation of the initialisations, degrees", ge=-89.0, le=89.0)
+    keep: int = param(2, "initialisations (key pose x azimuth) refined by a camera-only fit", ge=1, le=21)
+    camera_steps: int = param(20, "camera-only steps for each kept initialisation", ge=0, le=2000)
+    steps: int = param(100, "Adam steps on camera + pose", ge=0, le=2000)
+    lr_camera: float = param(0.02, "Adam learning rate of the camera", gt=0.0, le=1.0)
+    lr_pose: float = param(0.03, "Adam learning rate of the joints' axis-angle", gt=0.0, le=1.0)
+    prior: float = param(0.01, "weight of the pose prior (squared distance from the key pose in pose-pool noise "
+                               "units)", ge=0.0, le=100.0)
+    chamfer: float = param(1.0, "weight of the 2D chamfer terms (crop pixels / crop side): projected vertices "
+                                "outside the mask pulled in by its distance transform, mask pixels towards their "
+                                "nearest projected vertex; the soft silhouette only has gradients within a few "
+                                "sigma of an outline, these reach a leg that lies 10 pixels off", ge=0.0, le=100.0)
+    sigma: tuple[float, float] = param((1.0, 0.5), "soft-edge width in crop pixels, first and last step (coarse "
+                                                   "to fine)", gt=0.0, le=32.0)
+    seed: int = param(0, "seed of the pose-pool key poses", ge=0, le=2**63 - 1)
+    iou_max_side: int = param(512, "the recorded IoU is read on the photo grid shrunk to this longer side", ge=16,
+                              le=4096)
+
+    def __post_init__(self):  # a ValueError here is the params check's one line naming the param
+        from animallift.synth.poses import POSES
+
+        unknown = [p for p in self.poses if p not in POSES]
+        if not self.poses or unknown:
+            raise ValueError(f"poses: {'no pose given' if not self.poses else f'unknown pose {unknown[0]!r}'}; "
+                             f"give names of the pose pool: {', '.join(POSES)}")
+        if not self.azimuths:
+            raise ValueError("azimuths: give at least one camera azimuth, e.g. [90.0]")
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,6 @@
 """The photo_fit stage through its declaration (the output contract is checked on every call), what usd_export
 makes of it (asset.json block in the USD frame, the low-IoU warning), and its place in pipeline.yaml."""
+import re
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +31,8 @@ def test_stage_output_meets_its_declaration():
     from animallift.fit.camera import project
     from animallift.fit.silhouette import hard_silhouette
     from animallift.parts import Geometry
-    from animallift.stages.photo_fit import DECLARATION, PhotoFitParams
+    from animallift.fit.fitter import FitConfig
+    from animallift.stages.photo_fit import DECLARATION
 
     t = load_template()
     # an exact mask: the template seen from its left side by a known camera
@@ -40,7 +42,7 @@ def test_stage_output_meets_its_declaration():
     M[:3, 3] = [0.0, 0.45, 1.8]
     xy, z = project(t.vertices, K, M)
     mask = (hard_silhouette(xy, z, t.faces, 80, 96) * 255).astype(np.uint8)
-    params = PhotoFitParams(res=48, steps=10, camera_steps=5, keep=1)
+    params = FitConfig(res=48, steps=10, camera_steps=5, keep=1)
     out = DECLARATION(params, {"recognize": _recognition(mask), "geometry": Geometry(t.vertices, t.joints)},
                       StageContext("photo_fit", "k", Path(".")))
     assert list(out.image_size) == [96, 80]
@@ -79,3 +81,20 @@ def test_pipeline_places_photo_fit_after_geometry():
         assert spec.stages["photo_fit"].inputs == {"recognize": "recognize", "geometry": "geometry"}
         assert order.index("geometry") < order.index("photo_fit") < order.index("usd_export")
         assert spec.stages["usd_export"].inputs["photo_fit"] == "photo_fit"
+
+
+@pytest.mark.parametrize("override, words", [
+    ("photo_fit.poses=[stand, sitt]", "--set photo_fit: poses: unknown pose 'sitt'"),
+    ("photo_fit.azimuths=[]", "azimuths: give at least one camera azimuth"),
+    ("photo_fit.lr_pose=0", "--set photo_fit.lr_pose: must be > 0.0 and <= 1.0, got 0.0"),
+])
+def test_the_fitters_config_is_the_stage_params(override, words):
+    """FitConfig is photo_fit's params class: every field is a --set param, checked before anything runs."""
+    from animallift.engine.errors import SpecError
+    from animallift.engine.spec import load_spec
+    from animallift.fit.fitter import FitConfig
+
+    spec = load_spec(ROOT / "pipeline.yaml", overrides=("photo_fit.margin=0.2",))
+    assert isinstance(spec.stages["photo_fit"].params, FitConfig) and spec.stages["photo_fit"].params.margin == 0.2
+    with pytest.raises(SpecError, match=re.escape(words)):
+        load_spec(ROOT / "pipeline.yaml", overrides=(override,))
