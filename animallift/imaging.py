@@ -9,8 +9,10 @@ The result is display-referred sRGB float32 in [0, 1]:
 scene-linear files (EXR) are clipped to [0, 1] and sRGB-encoded. Alpha is the animal mask: the image is
 composited over a neutral grey so what the model sees does not depend on the file's background.
 
-Writing (:func:`write_png`, :func:`write_exr`): any of uint8/uint16/float arrays with 1, 2, 3 or 4 channels,
-atomically (temp file in the same folder, then ``os.replace``), so a reader never sees half a file.
+Writing (:func:`write_png`, :func:`write_exr`, :func:`write_pixels` for other formats): any of uint8/uint16/float
+arrays with 1, 2, 3 or 4 channels, atomically (temp file in the same folder, then ``os.replace``), so a reader never
+sees half a file; :func:`read_pixels` reads back what the project wrote, as stored. This is the one module that
+talks to OpenImageIO.
 """
 from __future__ import annotations
 
@@ -351,6 +353,46 @@ def _write(path: Path, pixels: np.ndarray, file_type: oiio.TypeDesc, attrs: dict
             raise OSError(f"cannot write {path}: {out.geterror()}")
 
 
+_FILE_TYPES = {np.dtype(np.uint8): oiio.UINT8, np.dtype(np.uint16): oiio.UINT16, np.dtype(np.float16): oiio.HALF,
+               np.dtype(np.float32): oiio.FLOAT}
+
+
+def write_pixels(path: str | Path, array: np.ndarray, attrs: dict | None = None) -> Path:
+    """Write pixels as stored, atomically, in the format of ``path``'s suffix (JPEG, TIFF, ...): uint8, uint16,
+    float16 or float32 [H,W] or [H,W,C]; ``attrs``: OIIO spec attributes (``{"compression": "jpeg:10"}``).
+    PNG and EXR have their own writers below (colour space, alpha, fixed header time)."""
+    path = Path(path)
+    pixels = _as_hwc(array)
+    if pixels.dtype not in _FILE_TYPES:
+        raise ValueError(f"cannot write dtype {pixels.dtype}; pass uint8, uint16, float16 or float32 pixels")
+    _write(path, pixels, _FILE_TYPES[pixels.dtype], dict(attrs or {}))
+    return path
+
+
+def read_pixels(path: str | Path, kind: str | None = None) -> np.ndarray:
+    """Pixels of an image file as stored, [H,W,C]: ``kind`` "uint8" or "float" converts, None keeps uint8 files
+    uint8 and reads everything else as float32. No orientation, alpha or colour handling (:func:`load_image`
+    does those for photos): for files this project wrote (datasets, caches, sheets). OSError naming the file
+    when it cannot be read."""
+    oiio.geterror()
+    inp = oiio.ImageInput.open(str(path))
+    if inp is None:
+        raise OSError(f"cannot read {path}: {_first(oiio.geterror()) or 'unreadable'}")
+    try:
+        if kind is None:
+            kind = "uint8" if inp.spec().format == oiio.TypeDesc("uint8") else "float"
+        if kind not in ("uint8", "float"):
+            raise ValueError(f"kind must be 'uint8', 'float' or None, got {kind!r}")
+        pixels = inp.read_image(oiio.UINT8 if kind == "uint8" else oiio.FLOAT)
+        err = inp.geterror()
+    finally:
+        inp.close()
+    if pixels is None:
+        raise OSError(f"cannot decode {path}: {_first(err) or 'undecodable'}")
+    pixels = np.asarray(pixels, dtype=np.uint8 if kind == "uint8" else np.float32)
+    return np.ascontiguousarray(pixels[..., None] if pixels.ndim == 2 else pixels)
+
+
 def write_png(path: str | Path, array: np.ndarray, *, bits: int | None = None) -> Path:
     """Write a PNG atomically. ``array`` [H,W] or [H,W,C] (C = 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA).
 
@@ -386,5 +428,7 @@ def write_exr(path: str | Path, array: np.ndarray, *, half: bool = False) -> Pat
     """
     path = Path(path)
     pixels = _as_hwc(array).astype(np.float16 if half else np.float32)
-    _write(path, pixels, oiio.HALF if half else oiio.FLOAT, {"compression": "zip"})
+    # the OpenEXR writer stamps the current time into a DateTime header unless one is given: pin it, so the same
+    # pixels give the same bytes
+    _write(path, pixels, oiio.HALF if half else oiio.FLOAT, {"compression": "zip", "DateTime": "1970:01:01 00:00:00"})
     return path

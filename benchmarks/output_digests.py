@@ -48,12 +48,10 @@ def _decoded_arrays(entry: Path) -> list:
 
             found += [_array_digest(v) for v in load_file(str(f)).values()]
         elif f.suffix in (".png", ".exr") and f.parent == entry:  # an image artifact's payload
-            import OpenImageIO as oiio
+            from animallift.imaging import read_pixels
 
-            inp = oiio.ImageInput.open(str(f))
-            a = np.asarray(inp.read_image(inp.spec().format))
-            inp.close()
-            if a.ndim == 3 and a.shape[2] == 1:
+            a = read_pixels(f)
+            if a.shape[2] == 1:
                 a = a[:, :, 0]
             found.append(_array_digest(a))
         elif f.suffix == ".json" and f.parent == entry:  # a json artifact: its data, not its layout

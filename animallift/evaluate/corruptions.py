@@ -21,7 +21,6 @@ from typing import Any
 
 import numpy as np
 import scipy.ndimage
-import OpenImageIO as oiio
 
 from animallift.errors import InputError
 
@@ -47,21 +46,17 @@ def brightness(img: np.ndarray, seed: int = 0, factor: float = BRIGHTNESS_FACTOR
 
 def jpeg(img: np.ndarray, seed: int = 0, quality: int = JPEG_QUALITY) -> np.ndarray:
     """JPEG round trip at ``quality`` (deterministic; seed unused)."""
+    from animallift.imaging import read_pixels, write_pixels
+
     a = np.ascontiguousarray(_check(img))
-    spec = oiio.ImageSpec(a.shape[1], a.shape[0], 3, oiio.UINT8)
-    spec.attribute("compression", f"jpeg:{int(quality)}")
     with tempfile.TemporaryDirectory(prefix="animallift-jpeg-") as d:
-        path = str(Path(d) / "c.jpg")
-        out = oiio.ImageOutput.create(path)
-        if out is None or not out.open(path, spec) or not out.write_image(a):
-            raise InputError(f"JPEG corruption failed: {oiio.geterror()}")
-        out.close()
-        inp = oiio.ImageInput.open(path)
-        if inp is None:
-            raise InputError(f"JPEG corruption failed: {oiio.geterror()}")
-        pixels = inp.read_image(format=oiio.UINT8)
-        inp.close()
-    return np.asarray(pixels, dtype=np.uint8).reshape(a.shape)
+        path = Path(d) / "c.jpg"
+        try:
+            write_pixels(path, a, {"compression": f"jpeg:{int(quality)}"})
+            pixels = read_pixels(path, "uint8")
+        except OSError as exc:
+            raise InputError(f"JPEG corruption failed: {exc}") from None
+    return pixels.reshape(a.shape)
 
 
 def gaussian_noise(img: np.ndarray, seed: int = 0, sigma: float = NOISE_SIGMA) -> np.ndarray:

@@ -20,7 +20,7 @@ from typing import Callable, Iterable, Mapping
 
 import numpy as np
 
-from animallift.atomic import atomic_output, atomic_write_bytes  # noqa: F401  (atomic_write_bytes is re-exported)
+from animallift.atomic import atomic_write_bytes  # noqa: F401  (re-exported)
 from animallift.synth.groom_io import dequantize_int8 as dequantize_offsets  # noqa: F401
 from animallift.synth.groom_io import quantize_int8 as quantize_offsets  # noqa: F401
 
@@ -81,52 +81,26 @@ def read_npz(path: Path) -> dict[str, np.ndarray]:
         return {k: z[k] for k in z.files}
 
 
-# ---------------------------------------------------------------- images (OpenImageIO)
+# ---------------------------------------------------------------- images
 def write_image(path: Path, pixels: np.ndarray) -> None:
-    """Write uint8 (PNG) or float32 (EXR) pixels [H,W] or [H,W,C] with OpenImageIO, atomically.
-
-    PNGs go through :func:`animallift.imaging.write_png` (the project's writer). EXRs are written here because the
-    OpenEXR writer stamps the current time into a ``DateTime`` header unless one is given, which
-    ``imaging.write_exr`` does not pin yet (same data must give the same bytes).
-    """
-    import OpenImageIO as oiio
+    """Write uint8 (PNG) or float32 (EXR) pixels [H,W] or [H,W,C] atomically (:mod:`animallift.imaging`)."""
+    from animallift.imaging import write_exr, write_png
 
     path = Path(path)
     px = np.ascontiguousarray(pixels)
-    if path.suffix.lower() == ".png":
-        from animallift.imaging import write_png
-
-        if px.dtype != np.uint8:
-            raise TypeError(f"{path.name}: PNG pixels must be uint8, got {px.dtype}")
-        write_png(path, px)
-        return
-    if px.ndim == 2:
-        px = px[..., None]
-    fmt = {np.dtype(np.uint8): "uint8", np.dtype(np.float32): "float"}.get(px.dtype)
-    if fmt is None:
-        raise TypeError(f"{path.name}: pixels must be uint8 or float32, got {px.dtype}")
-    with atomic_output(path) as tmp:  # same suffix: OIIO picks the format by it
-        out = oiio.ImageOutput.create(str(tmp))
-        if out is None:
-            raise OSError(f"OpenImageIO cannot write {path.suffix} files: {oiio.geterror()}")
-        spec = oiio.ImageSpec(px.shape[1], px.shape[0], px.shape[2], fmt)
-        if path.suffix.lower() == ".exr":
-            spec.attribute("compression", "zip")
-            spec.attribute("DateTime", "1970:01:01 00:00:00")  # the EXR writer stamps "now" otherwise
-        if not (out.open(str(tmp), spec) and out.write_image(px) and out.close()):
-            raise OSError(f"writing {path}: {out.geterror()}")
+    want = {".png": np.uint8, ".exr": np.float32}.get(path.suffix.lower())
+    if want is None:
+        raise TypeError(f"{path.name}: dataset images are .png (uint8) or .exr (float32)")
+    if px.dtype != want:
+        raise TypeError(f"{path.name}: {path.suffix} pixels must be {np.dtype(want)}, got {px.dtype}")
+    (write_png if want is np.uint8 else write_exr)(path, px)
 
 
 def read_image(path: Path) -> np.ndarray:
     """Pixels of an image file as stored ([H,W,C], uint8 for PNG, float32 for EXR)."""
-    import OpenImageIO as oiio
+    from animallift.imaging import read_pixels
 
-    buf = oiio.ImageBuf(str(path))
-    fmt = oiio.UINT8 if buf.spec().format == oiio.TypeDesc("uint8") else oiio.FLOAT
-    px = buf.get_pixels(fmt)
-    if px is None or buf.has_error:
-        raise OSError(f"cannot read {path}: {buf.geterror()}")
-    return np.asarray(px)
+    return read_pixels(path)
 
 
 def to_uint8(img: np.ndarray) -> np.ndarray:

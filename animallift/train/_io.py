@@ -1,4 +1,5 @@
-"""Small file helpers for training: OpenImageIO image reads/writes and atomic JSON/text writes.
+"""Small file helpers for training: 8-bit image reads/writes (through animallift.imaging) and atomic JSON/text
+writes.
 
 Every file training produces goes through a temp file in the same folder and ``os.replace``, so a killed run
 never leaves a half-written checkpoint, log or PNG behind.
@@ -16,26 +17,17 @@ from animallift.errors import InputError
 
 
 def read_image_u8(path: str | os.PathLike, channels: int | None = None) -> np.ndarray:
-    """Read an 8-bit image through OpenImageIO -> uint8 [H,W,C] (C = ``channels`` if given).
+    """Read an 8-bit image (:func:`animallift.imaging.read_pixels`) -> uint8 [H,W,C] (C = ``channels`` if given).
 
     A grey image asked for 3 channels is replicated; an RGBA image asked for 3 drops alpha; an image asked for
     1 channel keeps its first channel. Raises InputError when the file is missing or unreadable.
     """
-    import OpenImageIO as oiio
+    from animallift.imaging import read_pixels
 
-    path = str(path)
-    inp = oiio.ImageInput.open(path)
-    if inp is None:
-        raise InputError(f"cannot read image {path}: {oiio.geterror() or 'unreadable'}; regenerate or replace the file")
     try:
-        pixels = inp.read_image(format=oiio.UINT8)
-    finally:
-        inp.close()
-    if pixels is None:
-        raise InputError(f"cannot decode image {path}; regenerate or replace the file")
-    pixels = np.asarray(pixels, dtype=np.uint8)
-    if pixels.ndim == 2:
-        pixels = pixels[:, :, None]
+        pixels = read_pixels(path, "uint8")
+    except OSError as exc:
+        raise InputError(f"{exc}; regenerate or replace the file") from None
     if channels is not None and pixels.shape[2] != channels:
         if pixels.shape[2] == 1:
             pixels = np.repeat(pixels, channels, axis=2)
@@ -47,24 +39,14 @@ def read_image_u8(path: str | os.PathLike, channels: int | None = None) -> np.nd
 
 
 def write_image_u8(path: str | os.PathLike, pixels: np.ndarray) -> None:
-    """Write uint8 [H,W] or [H,W,C] as an image (format from the suffix) atomically, via OpenImageIO."""
-    import OpenImageIO as oiio
+    """Write uint8 [H,W] or [H,W,C] as an image (format from the suffix) atomically (:mod:`animallift.imaging`)."""
+    from animallift.imaging import write_pixels, write_png
 
-    path = Path(path)
     pixels = np.ascontiguousarray(pixels, dtype=np.uint8)
-    if pixels.ndim == 2:
-        pixels = pixels[:, :, None]
-    height, width, nchan = pixels.shape
-    with atomic_output(path) as tmp:
-        out = oiio.ImageOutput.create(str(tmp))
-        if out is None:
-            raise InputError(f"cannot write image {path}: {oiio.geterror()}")
-        try:
-            if not out.open(str(tmp), oiio.ImageSpec(width, height, nchan, oiio.UINT8)):
-                raise InputError(f"cannot write image {path}: {out.geterror()}")
-            out.write_image(pixels)
-        finally:
-            out.close()
+    try:
+        (write_png if Path(path).suffix.lower() == ".png" else write_pixels)(path, pixels)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot write image {path}: {exc}") from None
 
 
 def read_json(path: str | os.PathLike, what: str = "file"):

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from animallift.normals import vertex_normals
+
 
 def uv_cell_lookup(uv: np.ndarray, uv_faces: np.ndarray, res: int):
     """Rasterise UV triangles at cell centres.
@@ -45,17 +47,6 @@ def uv_cell_lookup(uv: np.ndarray, uv_faces: np.ndarray, res: int):
         face[ys[inside], xs[inside]] = f
         bary[ys[inside], xs[inside]] = np.stack([l0, l1, l2], -1)[inside]
     return face, bary, face >= 0
-
-
-def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """Area-weighted unit vertex normals float64 [N,3] for outward (counter-clockwise) faces."""
-    v = np.asarray(vertices, dtype=np.float64)
-    tri = v[faces]
-    fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])        # length = 2 · area
-    vn = np.zeros_like(v)
-    for k in range(3):
-        np.add.at(vn, faces[:, k], fn)
-    return vn / np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), 1e-12)
 
 
 def face_u_tangents(vertices: np.ndarray, faces: np.ndarray, uv: np.ndarray, uv_faces: np.ndarray) -> np.ndarray:

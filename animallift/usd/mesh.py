@@ -4,19 +4,13 @@ from __future__ import annotations
 import numpy as np
 from pxr import Sdf, Usd, UsdGeom, UsdSkel, Vt
 
+from animallift.normals import vertex_normals as _unit_normals
 from animallift.usd.skel import bind_skin
 
 
 def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """Area-weighted unit vertex normals, float32 [N,3], for CCW-outward triangles ``faces`` int [F,3]."""
-    v = np.asarray(vertices, dtype=np.float64)
-    f = np.asarray(faces, dtype=np.int64)
-    fn = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])  # length = 2 × area
-    n = np.zeros_like(v)
-    for corner in range(3):
-        np.add.at(n, f[:, corner], fn)
-    length = np.linalg.norm(n, axis=1, keepdims=True)
-    return (n / np.where(length > 0, length, 1.0)).astype(np.float32)
+    """Area-weighted unit vertex normals as USD stores them: float32 [N,3] (:mod:`animallift.normals`)."""
+    return _unit_normals(vertices, faces).astype(np.float32)
 
 
 def write_mesh(stage: Usd.Stage, path: str, *, points: np.ndarray, faces: np.ndarray, uv: np.ndarray,

@@ -7,7 +7,8 @@ Kinds:
   studio    seamless studio sweep: vertical gradient + vignette + grain.
   photo     a full-frame crop of a texture photo (or a user photo), rotated, scaled, tinted, defocused.
   noise     multi-octave coloured value noise (clutter-like).
-User photos (`photo_dir`) are read with OpenImageIO (any format it reads; 8-bit sRGB assumed).
+User photos (`photo_dir`) are read with :func:`animallift.imaging.read_pixels` (any format OpenImageIO reads;
+8-bit sRGB assumed).
 """
 from __future__ import annotations
 
@@ -81,15 +82,13 @@ def _list_photos(photo_dir: str) -> tuple[str, ...]:
 
 
 def read_photo(path: str) -> torch.Tensor:
-    """Read an image with OpenImageIO → sRGB float32 [H,W,3] in [0,1]."""
-    import OpenImageIO as oiio
+    """Read an image (:func:`animallift.imaging.read_pixels`) → sRGB float32 [H,W,3] in [0,1]."""
+    from animallift.imaging import read_pixels
 
-    buf = oiio.ImageBuf(path)
-    if buf.has_error:
-        raise InputError(f"cannot read background photo {path!r}: {buf.geterror()}")
-    px = np.asarray(buf.get_pixels(oiio.FLOAT), dtype=np.float32)
-    if px.ndim == 2:
-        px = px[..., None]
+    try:
+        px = read_pixels(path, "float")
+    except OSError as exc:
+        raise InputError(f"cannot read background photo {path!r}: {exc}") from None
     if px.shape[2] == 1:
         px = np.repeat(px, 3, axis=2)
     return torch.from_numpy(np.ascontiguousarray(px[..., :3])).clamp(0, 1)
