@@ -10,10 +10,9 @@ from typing import Any
 import numpy as np
 
 from animallift.errors import InputError
+from animallift.synth.datagen_io import SPLITS
 from animallift.train._io import read_image_u8
 from animallift.train.resample import dequantise_offsets
-
-SPLITS = ("train", "val", "test")
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,7 @@ from animallift.synth.groom_io import quantize_int8 as quantize_offsets  # noqa:
 SAMPLE_ID = re.compile(r"^\d{6}$")
 TMP_PREFIX = ".tmp-"
 SPLITS = ("train", "val", "test")
+"""The dataset's splits (contracts.md 2), in splits.json order; training and evaluation read this one."""
 
 
 def sample_id(index: int) -> str:

@@ -15,6 +15,8 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from animallift.blur import gaussian_kernel, separable_blur
+
 
 @dataclass(frozen=True)
 class AugmentConfig:
@@ -156,30 +158,19 @@ def occlude(image: torch.Tensor, mask: torch.Tensor | None, rng: np.random.Gener
     return out
 
 
-def _gaussian_kernel(sigma: float) -> torch.Tensor:
-    radius = max(1, int(np.ceil(3 * sigma)))
-    x = torch.arange(-radius, radius + 1, dtype=torch.float32)
-    k = torch.exp(-0.5 * (x / sigma) ** 2)
-    return k / k.sum()
-
-
 def blur(image: torch.Tensor, rng: np.random.Generator, cfg: AugmentConfig, res: int) -> torch.Tensor:
     """Separable Gaussian (defocus) or a horizontal/vertical box (motion), reflect-padded."""
     scale = res / 256.0
     if rng.random() < 0.6:
-        k = _gaussian_kernel(max(0.5, rng.uniform(*cfg.blur_sigma) * scale))
+        sigma = max(0.5, rng.uniform(*cfg.blur_sigma) * scale)
+        k = gaussian_kernel(sigma, radius=max(1, int(np.ceil(3 * sigma))))
         kx, ky = k, k
     else:
         length = max(2, int(round(rng.integers(cfg.motion_kernel[0], cfg.motion_kernel[1] + 1) * scale)))
         box = torch.full((length,), 1.0 / length)
         one = torch.ones(1)
         kx, ky = (box, one) if rng.random() < 0.5 else (one, box)
-    x = image[None]
-    x = F.conv2d(F.pad(x, (len(kx) // 2, (len(kx) - 1) // 2, 0, 0), mode="reflect"),
-                 kx.view(1, 1, 1, -1).expand(3, 1, 1, -1), groups=3)
-    x = F.conv2d(F.pad(x, (0, 0, len(ky) // 2, (len(ky) - 1) // 2), mode="reflect"),
-                 ky.view(1, 1, -1, 1).expand(3, 1, -1, 1), groups=3)
-    return x[0]
+    return separable_blur(image, kx, ky, "reflect")
 
 
 def jpeg(image: torch.Tensor, quality: int) -> torch.Tensor:

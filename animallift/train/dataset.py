@@ -28,13 +28,13 @@ import torch.nn.functional as F
 from torch.utils.data import Dataset
 
 from animallift.errors import InputError, TopologyMismatchError
+from animallift.synth.datagen_io import SPLITS
 from animallift.train._io import load_npz, read_image_u8, read_json
 from animallift.train.resample import dequantise_offsets, resample_fur_grid, resample_strand_points, resize_texture
 from animallift.train.spec import TargetSpec
 
 DATASET_FORMAT = "animallift-dataset"
 DATASET_VERSION = 1
-SPLITS = ("train", "val", "test")
 _SAMPLE_ID = re.compile(r"^\d{6}$")
 
 

@@ -21,6 +21,8 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from animallift.blur import gaussian_blur
+
 from ...errors import InputError
 from .camera import Camera
 from .shading import srgb_to_linear
@@ -218,15 +220,7 @@ def blur(img: torch.Tensor, sigma: float) -> torch.Tensor:
     """Separable Gaussian blur of [H,W,C] (reflect padding)."""
     if sigma < 0.3:
         return img
-    rad = int(math.ceil(3 * sigma))
-    x = torch.arange(-rad, rad + 1, dtype=torch.float32)
-    k = torch.exp(-0.5 * (x / sigma) ** 2)
-    k = k / k.sum()
-    c = img.shape[2]
-    t = img.permute(2, 0, 1)[None]
-    t = F.conv2d(F.pad(t, (rad, rad, 0, 0), mode="reflect"), k.view(1, 1, 1, -1).repeat(c, 1, 1, 1), groups=c)
-    t = F.conv2d(F.pad(t, (0, 0, rad, rad), mode="reflect"), k.view(1, 1, -1, 1).repeat(c, 1, 1, 1), groups=c)
-    return t[0].permute(1, 2, 0)
+    return gaussian_blur(img.permute(2, 0, 1), sigma, "reflect").permute(1, 2, 0)
 
 
 def make_background(camera: Camera, res: int, seed: int, cfg: BackgroundConfig = BackgroundConfig(),

@@ -12,6 +12,8 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from animallift.blur import gaussian_blur
+
 from .raster import rasterize
 
 
@@ -159,14 +161,7 @@ def _gaussian_blur(img: torch.Tensor, sigma: float) -> torch.Tensor:
     """Separable Gaussian blur of a [H,W] map."""
     if sigma <= 0.3:
         return img
-    rad = int(math.ceil(3 * sigma))
-    x = torch.arange(-rad, rad + 1, dtype=torch.float32)
-    k = torch.exp(-0.5 * (x / sigma) ** 2)
-    k = k / k.sum()
-    t = img[None, None]
-    t = F.conv2d(F.pad(t, (rad, rad, 0, 0), mode="constant"), k.view(1, 1, 1, -1))
-    t = F.conv2d(F.pad(t, (0, 0, rad, rad), mode="constant"), k.view(1, 1, -1, 1))
-    return t[0, 0]
+    return gaussian_blur(img[None], sigma, "constant")[0]
 
 
 # ---- surface and hair shading -----------------------------------------------------------------------------------
