@@ -17,18 +17,17 @@ declaration has it); without it the fields come back as a dict (tools that look 
 from __future__ import annotations
 
 import dataclasses
-import io
 import json
 import os
 import shutil
 import typing
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from animallift.atomic import npz_bytes
 from animallift.engine.errors import DeclarationError
 from animallift.fields import array_specs
 
@@ -54,16 +53,6 @@ class Codec:
     def load(self, src: Path, meta: dict, cls: type | None = None) -> Any:
         """Read the value back from ``src`` (``meta``: what :meth:`save` returned; ``cls``: the value's type)."""
         raise NotImplementedError
-
-
-def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    """An npz of ``arrays`` whose bytes depend on the arrays alone (sorted names, a fixed timestamp: np.savez
-    stamps the current time, so its bytes differ per run)."""
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED, allowZip64=True) as zf:
-        for k in sorted(arrays):
-            buf = io.BytesIO()
-            np.lib.format.write_array(buf, np.ascontiguousarray(arrays[k]), allow_pickle=False)
-            zf.writestr(zipfile.ZipInfo(f"{k}.npy", date_time=(1980, 1, 1, 0, 0, 0)), buf.getvalue())
 
 
 def _scalar_type(cls: type, name: str) -> type | None:
@@ -108,7 +97,7 @@ class ArraysCodec(Codec):
             else:
                 other[f.name] = v
         if arrays:
-            write_npz(dest / "data.npz", arrays)
+            (dest / "data.npz").write_bytes(npz_bytes(arrays))  # the same arrays, the same bytes
         if other:
             (dest / "data.json").write_text(json.dumps(other, sort_keys=True, indent=1, allow_nan=False) + "\n")
         return {"arrays": {k: [str(a.dtype), list(a.shape)] for k, a in sorted(arrays.items())},

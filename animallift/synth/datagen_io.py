@@ -8,19 +8,17 @@ made it. Every file here is written deterministically: same arrays → same byte
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import os
 import re
 import shutil
 import uuid
-import zipfile
 from pathlib import Path
 from typing import Callable, Iterable, Mapping
 
 import numpy as np
 
-from animallift.atomic import atomic_write_bytes  # noqa: F401  (re-exported)
+from animallift.atomic import atomic_write_bytes, npz_bytes  # noqa: F401  (re-exported)
 from animallift.synth.groom_io import dequantize_int8 as dequantize_offsets  # noqa: F401
 from animallift.synth.groom_io import quantize_int8 as quantize_offsets  # noqa: F401
 
@@ -60,21 +58,6 @@ def jsonable(obj):
 
 def atomic_write_json(path: Path, obj) -> None:
     atomic_write_bytes(path, json_bytes(obj))
-
-
-def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
-    """An ``.npz`` (stored, uncompressed) whose bytes depend only on the arrays: ``np.savez`` stamps the current
-    time into every zip entry, which would break same-seed → same-bytes."""
-    buf = io.BytesIO()
-    with zipfile.ZipFile(buf, "w", compression=zipfile.ZIP_STORED) as zf:
-        for name in sorted(arrays):
-            arr = np.ascontiguousarray(arrays[name])
-            if arr.dtype == object:
-                raise TypeError(f"{name}: object arrays cannot be stored without pickle")
-            entry = io.BytesIO()
-            np.lib.format.write_array(entry, arr, allow_pickle=False)
-            zf.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0)), entry.getvalue())
-    return buf.getvalue()
 
 
 def read_npz(path: Path) -> dict[str, np.ndarray]:
