@@ -1,6 +1,8 @@
-"""Area-weighted vertex normals of a triangle mesh: the one numpy implementation (USD export, the template,
-training frames and clip checks all read it). The differentiable renderer keeps its torch twin
-(:func:`animallift.synth.render.raster.vertex_normals`), which runs on tensors inside the render graph."""
+"""Area-weighted vertex normals of a triangle mesh (numpy): USD export, its edits and clip checks, and the
+training frames read this one. The differentiable renderer keeps its torch twin
+(:func:`animallift.synth.render.raster.vertex_normals`), which runs on tensors inside the render graph, and
+``CanonicalTemplate.vertex_normals`` its own (canon/template.py: the committed breed and coat tables carry a
+digest of the canon sources' bytes, so an edit there would make them stale)."""
 from __future__ import annotations
 
 import numpy as np

@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-import types
-import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from animallift.errors import AnimalLiftError
+from animallift.typed_data import Reader
 
 SCHEMA_VERSION = 1
 
@@ -222,51 +221,18 @@ class ModelConfig:
     train: TrainConfig = field(default_factory=TrainConfig)
 
 
-def _check_type(value: Any, tp: Any, where: str) -> Any:
-    origin = typing.get_origin(tp)
-    if origin in (typing.Union, types.UnionType):
-        args = typing.get_args(tp)
-        if value is None and type(None) in args:
-            return None
-        errs = []
-        for a in args:
-            if a is type(None):
-                continue
-            try:
-                return _check_type(value, a, where)
-            except ConfigError as e:
-                errs.append(str(e))
-        raise ConfigError(errs[0] if errs else f"{where}: null is not allowed")
-    if origin is list:
-        (item,) = typing.get_args(tp)
-        if not isinstance(value, list):
-            raise ConfigError(f"{where}: expected a list, got {type(value).__name__} {value!r}")
-        return [_check_type(v, item, f"{where}[{i}]") for i, v in enumerate(value)]
-    if dataclasses.is_dataclass(tp):
-        return _from_dict(tp, value, where)
-    if tp is float and isinstance(value, int) and not isinstance(value, bool):
-        return float(value)
-    if tp in (int, float, str, bool):
-        if not isinstance(value, tp) or (tp is int and isinstance(value, bool)):
-            raise ConfigError(f"{where}: expected {tp.__name__}, got {type(value).__name__} {value!r}")
-        return value
-    raise ConfigError(f"{where}: unsupported type {tp}")  # pragma: no cover
+def _unknown_key(where: str, key: str, names: list) -> str:
+    path = f"{where}.{key}" if where else key
+    close = difflib.get_close_matches(key, names, n=1)
+    return f"unknown config key '{path}'" + (f"; did you mean '{close[0]}'?" if close else f"; known keys: {', '.join(names)}")
+
+
+_READER = Reader(ConfigError, _unknown_key)
+"""The config validator: :class:`animallift.typed_data.Reader` (shared with the pipeline's params)."""
 
 
 def _from_dict(cls: type, data: Any, where: str) -> Any:
-    if not isinstance(data, dict):
-        raise ConfigError(f"{where or 'config'}: expected a mapping, got {type(data).__name__}")
-    hints = typing.get_type_hints(cls)
-    names = [f.name for f in dataclasses.fields(cls)]
-    kwargs = {}
-    for key, value in data.items():
-        path = f"{where}.{key}" if where else str(key)
-        if key not in names:
-            close = difflib.get_close_matches(str(key), names, n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else f"; known keys: {', '.join(names)}"
-            raise ConfigError(f"unknown config key '{path}'{hint}")
-        kwargs[key] = _check_type(value, hints[key], path)
-    return cls(**kwargs)
+    return _READER.build(cls, data, where)
 
 
 def validate_config(cfg: ModelConfig) -> ModelConfig:

@@ -123,10 +123,13 @@ class CanonicalTemplate:
 
     def vertex_normals(self, vertices=None) -> np.ndarray:
         """Area-weighted unit vertex normals [N,3] of ``vertices`` (default: the mean shape)."""
-        from animallift.normals import vertex_normals
-
         v = self.vertices if vertices is None else np.asarray(vertices)
-        return vertex_normals(v.astype(np.float64), self.faces).astype(np.float32)
+        tri = v[self.faces].astype(np.float64)
+        fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        n = np.zeros((len(v), 3))
+        for k in range(3):
+            np.add.at(n, self.faces[:, k], fn)
+        return (n / (np.linalg.norm(n, axis=1, keepdims=True) + 1e-20)).astype(np.float32)
 
     # ------------------------------------------------------------------ UV-space maps
     def uv_raster(self, res: int) -> tuple[np.ndarray, np.ndarray]:

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from animallift.atomic import npz_bytes
+from animallift.npz import npz_bytes
 from animallift.engine.errors import DeclarationError
 from animallift.fields import array_specs
 

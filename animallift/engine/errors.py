@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from animallift.errors import AnimalLiftError
+from animallift.typed_data import did_you_mean  # noqa: F401 - re-exported: the engine's messages use it
 
 
 class PipelineError(AnimalLiftError):
@@ -29,11 +30,3 @@ class CorruptEntryError(PipelineError):
 
     def __reduce__(self):  # keep picklable for dask.distributed transport
         return (CorruptEntryError, (self.stage, self.key, self.reason))
-
-
-def did_you_mean(name: str, choices) -> str:
-    """`` (did you mean 'x'?)`` for the closest of ``choices`` to ``name``, or ``""`` when none is close."""
-    import difflib
-
-    match = difflib.get_close_matches(str(name), [str(c) for c in choices], n=1, cutoff=0.6)
-    return f" (did you mean '{match[0]}'?)" if match else ""

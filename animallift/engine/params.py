@@ -2,20 +2,20 @@
 
 YAML values and ``--set`` overrides are checked against the field types and declared ranges before anything
 runs; a wrong key, type or value (NaN/inf included) is a :class:`SpecError` naming the YAML path and the fix.
-Supported field types: ``bool``, ``int``, ``float`` (ints are
-accepted and widened), ``str``, ``Literal[...]``, ``X | None`` and ``tuple[X, ...]`` / fixed ``tuple[X, Y]``.
+The types supported and the checks are :class:`animallift.typed_data.Reader`'s (shared with the model configs);
+this module adds the params' ranges, file fields and plain-name check.
 """
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
-import types
 import typing
 from typing import Any
 
 from animallift.engine.errors import DeclarationError, SpecError, did_you_mean
 from animallift.fields import param  # noqa: F401 - the params field, re-exported for stage modules
+from animallift.typed_data import Reader
+from animallift.typed_data import short as _short
 
 
 _BOUNDS = (("ge", ">=", lambda v, b: v >= b), ("gt", ">", lambda v, b: v > b),
@@ -91,10 +91,12 @@ def check_params_class(cls: type) -> None:
         if f.default is dataclasses.MISSING:
             raise DeclarationError(f"{cls.__name__}.{f.name} needs a default")
         try:  # the default must fit its own type and range
-            _check_bounds(_coerce(f.default, hints[f.name], f"{cls.__name__}.{f.name}"), f,
+            _check_bounds(_READER.value(f.default, hints[f.name], f"{cls.__name__}.{f.name}"), f,
                           f"{cls.__name__}.{f.name}")
         except SpecError as exc:
             raise DeclarationError(f"default does not validate: {exc}") from None
+        except TypeError as exc:
+            raise DeclarationError(f"unsupported param type: {exc}") from None
         other = f.metadata.get("ignored_if_set")
         if other and other not in {g.name for g in dataclasses.fields(cls)}:
             raise DeclarationError(f"{cls.__name__}.{f.name}: ignored_if_set names no field {other!r}")
@@ -110,28 +112,24 @@ def field_docs(cls: type) -> dict[str, str]:
     return {f.name: f.metadata["doc"] for f in dataclasses.fields(cls)}
 
 
+def _unknown_param(path: str, key: str, names: list) -> str:
+    return f"{path}.{key}: unknown param{did_you_mean(key, names)}; known params: {', '.join(names) or 'none'}"
+
+
+def _check_field(f: dataclasses.Field, value: Any, path: str) -> None:
+    _check_bounds(value, f, path)
+    if f.metadata.get("filename"):
+        check_plain_name(value, path)
+
+
+_READER = Reader(SpecError, _unknown_param, _check_field, mapping="a mapping of params")
+"""The params validator: :class:`animallift.typed_data.Reader` (shared with the model configs) with the
+params' own unknown-key line, ranges and file-name check."""
+
+
 def build_params(cls: type, raw: Any, path: str) -> Any:
     """Instantiate ``cls`` from a YAML mapping; unknown keys and wrong types raise SpecError at ``path``."""
-    if raw is None:
-        raw = {}
-    if not isinstance(raw, dict):
-        raise SpecError(f"{path}: expected a mapping of params, got {type(raw).__name__}")
-    hints = typing.get_type_hints(cls)
-    fields = {f.name: f for f in dataclasses.fields(cls)}
-    names = list(fields)
-    values = {}
-    for k, v in raw.items():
-        if k not in names:
-            known = ", ".join(names) or "none"
-            raise SpecError(f"{path}.{k}: unknown param{did_you_mean(k, names)}; known params: {known}")
-        values[k] = _coerce(v, hints[k], f"{path}.{k}")
-        _check_bounds(values[k], fields[k], f"{path}.{k}")
-        if fields[k].metadata.get("filename"):
-            check_plain_name(values[k], f"{path}.{k}")
-    try:
-        return cls(**values)
-    except (ValueError, TypeError) as exc:  # __post_init__ range checks
-        raise SpecError(f"{path}: {exc}") from None
+    return _READER.build(cls, raw, path)
 
 
 def replace_param(instance: Any, name: str, value: Any, path: str) -> Any:
@@ -153,65 +151,3 @@ def params_to_data(instance: Any) -> dict:
 
 def _to_data(v: Any) -> Any:
     return [_to_data(x) for x in v] if isinstance(v, tuple) else v
-
-
-def _type_name(tp: Any) -> str:
-    return getattr(tp, "__name__", None) or str(tp).replace("typing.", "")
-
-
-def _coerce(value: Any, tp: Any, path: str) -> Any:
-    origin, args = typing.get_origin(tp), typing.get_args(tp)
-    if origin in (typing.Union, types.UnionType):
-        if value is None and type(None) in args:
-            return None
-        rest = [a for a in args if a is not type(None)]
-        errors = []
-        for a in rest:
-            try:
-                return _coerce(value, a, path)
-            except SpecError as exc:
-                errors.append(exc)
-        finite = [e for e in errors if "finite number" in str(e)]  # the right type, a NaN/inf inside: say so
-        if finite:
-            raise finite[0]
-        raise SpecError(f"{path}: expected {' or '.join(_type_name(a) for a in args)}, got {_describe(value)}")
-    if origin is typing.Literal:
-        if value in args and type(value) in {type(a) for a in args}:
-            return value
-        choices = ", ".join(repr(a) for a in args)
-        raise SpecError(f"{path}: expected one of {choices}, got {_describe(value)}{did_you_mean(value, args)}")
-    if origin is tuple:
-        if not isinstance(value, (list, tuple)):
-            raise SpecError(f"{path}: expected a list, got {_describe(value)}")
-        if len(args) == 2 and args[1] is Ellipsis:
-            return tuple(_coerce(v, args[0], f"{path}[{i}]") for i, v in enumerate(value))
-        if len(value) != len(args):
-            raise SpecError(f"{path}: expected a list of {len(args)} values, got {len(value)}")
-        return tuple(_coerce(v, a, f"{path}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
-    if tp is bool:
-        if isinstance(value, bool):
-            return value
-    elif tp is int:
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
-    elif tp is float:
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            if not math.isfinite(value):
-                raise SpecError(f"{path}: must be a finite number, got {value}; give a finite value")
-            return float(value)
-    elif tp is str:
-        if isinstance(value, str):
-            return value
-    else:
-        raise DeclarationError(f"{path}: unsupported param type {_type_name(tp)}")
-    raise SpecError(f"{path}: expected {_type_name(tp)}, got {_describe(value)}")
-
-
-def _short(value: Any, most: int = 60) -> str:
-    """``repr(value)`` cut to ``most`` characters: a message stays one short line whatever the user passed."""
-    text = repr(value)
-    return text if len(text) <= most else text[:most] + f"... ({len(text)} characters)"
-
-
-def _describe(value: Any) -> str:
-    return "null" if value is None else f"{type(value).__name__} {_short(value)}"

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
-from animallift.atomic import atomic_write_text as _atomic_write_text
 from animallift.engine import owner
 from animallift.engine.codecs import CODECS
 from animallift.engine.errors import CorruptEntryError, PipelineError
@@ -103,9 +102,19 @@ def library_versions() -> dict[str, str]:
 
 
 def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically (:mod:`animallift.atomic`), the temp named by this process's owner
-    token (``.<name>.<token>.tmp``) so a killed run's leftover is told from a live one's."""
-    _atomic_write_text(path, text, owner.token())
+    """Write ``text`` to ``path`` through a temporary file in the same directory and ``os.replace``; the file
+    gets normal permissions (0666 & ~umask; mkstemp would leave 0600). The temp is named by this process's owner
+    token (``.<name>.<token>.tmp``) so a killed run's leftover is told from a live one's: animallift.atomic's
+    writer names its temps otherwise."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.parent / f".{path.name}.{owner.token()}.tmp"
+    try:
+        with open(tmp, "x") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def _read_only(path: Path) -> bool:

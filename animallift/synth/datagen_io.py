@@ -18,7 +18,8 @@ from typing import Callable, Iterable, Mapping
 
 import numpy as np
 
-from animallift.atomic import atomic_write_bytes, npz_bytes  # noqa: F401  (re-exported)
+from animallift.atomic import atomic_write_bytes  # noqa: F401  (re-exported)
+from animallift.npz import npz_bytes  # noqa: F401  (re-exported: the dataset's npz files)
 from animallift.synth.groom_io import dequantize_int8 as dequantize_offsets  # noqa: F401
 from animallift.synth.groom_io import quantize_int8 as quantize_offsets  # noqa: F401
 
