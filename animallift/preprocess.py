@@ -80,12 +80,19 @@ def crop_square(rgb: np.ndarray, box, size: int, fill: float = BACKGROUND) -> np
     return t[0].clamp(0, 1).numpy().astype(np.float32)
 
 
+def square_box(box, margin: float) -> np.ndarray:
+    """int64 [4]: the square around box (x0, y0, x1, y1) with ``margin`` of its longer side on each side."""
+    x0, y0, x1, y1 = (float(v) for v in box)
+    side = max(x1 - x0, y1 - y0) * (1 + 2 * margin)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    left, top, n = round(cx - side / 2), round(cy - side / 2), round(side)  # one rounded side: always square
+    return np.array([left, top, left + n, top + n], np.int64)
+
+
 def model_input(rgb: np.ndarray, animal_box, fill: float, size: int) -> tuple[np.ndarray, np.ndarray]:
     """The encoder's input for a photo or a render: (float32 [3,size,size], int64 square box) — the square
     around ``animal_box`` (x0, y0, x1, y1) in which the animal's longer side fills ``fill`` of the side, as in
     the training renders (the encode stage and texture training share it)."""
-    from animallift.recognize.recognition import square_box
-
     box = square_box(animal_box, margin=(1.0 / fill - 1.0) / 2.0)
     return crop_square(rgb, box, size), box
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from animallift.canon.morphology import SPECIES
 from animallift.fields import array, param
+from animallift.preprocess import square_box  # noqa: F401 - re-exported (the crop every model stage sees)
 
 LOW_MASS_WARNING = ("no dog, cat, fox, wolf, bear or lion recognised in the photo (animal mass {mass:.2f}); "
                     "the asset is the closest species ({species}); set recognize.species=NAME to choose one")
@@ -154,15 +155,6 @@ def breed_probabilities(probs: np.ndarray, species: str) -> np.ndarray:
     if out.sum() <= 1e-12:
         out[members] = 1.0
     return (out / out.sum()).astype(np.float32)
-
-
-def square_box(box, margin: float) -> np.ndarray:
-    """int64 [4]: the square around box (x0, y0, x1, y1) with ``margin`` of its longer side on each side."""
-    x0, y0, x1, y1 = (float(v) for v in box)
-    side = max(x1 - x0, y1 - y0) * (1 + 2 * margin)
-    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-    left, top, n = round(cx - side / 2), round(cy - side / 2), round(side)  # one rounded side: always square
-    return np.array([left, top, left + n, top + n], np.int64)
 
 
 def recognize(image, config: RecognizeConfig = RecognizeConfig()) -> Recognition:
