@@ -7,8 +7,8 @@
     m.sample_texture_latent(enc, steps, cfg_scale, seed, descriptor=) -> z [B,C,h,w] (descriptor [B,35]: the coat
                                             descriptor, for a flow trained with flow.descriptor)
     m.decode_texture(z)                     -> texture [B,3,Ht,Wt] in [0,1]
-    m.losses(batch, stage)                  -> dict of scalar tensors incl. "total" (see `losses`)
-    m.set_stage(stage); m.param_groups(stage, lr)   which parameters train, and at which learning rate
+    m.losses(batch, phase)                  -> dict of scalar tensors incl. "total" (see `losses`)
+    m.set_phase(phase); m.param_groups(phase, lr)   which parameters train, and at which learning rate
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from .losses import MeshTopology, ae_loss, fur_loss, mesh_loss, uv_weight
 from .registry import build_encoder
 from .texture_ae import TextureAutoencoder
 
-STAGES = ("ae", "joint")
+PHASES = ("ae", "joint")
 
 
 @dataclass
@@ -149,7 +149,7 @@ class AnimalLiftModel(nn.Module):
                           descriptor: torch.Tensor | None = None,
                           generator: torch.Generator | None = None) -> torch.Tensor:
         """The texture term: flow-matching (or regression) MSE on the AE latent z0 [B,C,h,w] for context ctx,
-        UV-foreground weighted; shared by the joint stage and `pipeline train-texture` (cached context/latents)."""
+        UV-foreground weighted; shared by the joint phase and `pipeline train-texture` (cached context/latents)."""
         w = uv_weight(uv_mask, z0.shape[-1], self.cfg.loss.flow_fg_weight)
         cond = self.flow_condition(descriptor, z0.shape[0])
         if self.cfg.flow.mode == "regression":
@@ -196,7 +196,7 @@ class AnimalLiftModel(nn.Module):
         return self.ae.encode(texture)
 
     # -- training ------------------------------------------------------------------------------
-    def losses(self, batch: dict[str, torch.Tensor], stage: str = "joint",
+    def losses(self, batch: dict[str, torch.Tensor], phase: str = "joint",
                generator: torch.Generator | None = None) -> dict[str, torch.Tensor]:
         """Training losses of one batch -> dict of scalar tensors, always with "total".
 
@@ -206,20 +206,20 @@ class AnimalLiftModel(nn.Module):
           texture      [B,3,Ht,Wt] UV texture in [0,1]                 (ae, joint)
           uv_mask      [1|B,1,Ht,Wt] bool/float UV occupancy           (ae, joint)
           fur_offsets  [B,Hf,Wf,S-1,3] metres; fur_density [B,Hf,Wf]; fur_mask [B,Hf,Wf] bool  (joint, if fur)
-        stage "ae": {"ae_recon", "ae_latent", "ae", "total" = ae}.
-        stage "joint": mesh terms {"vert", "edge", "lap", "reg", "mesh"}, fur terms {"fur_offsets",
+        phase "ae": {"ae_recon", "ae_latent", "ae", "total" = ae}.
+        phase "joint": mesh terms {"vert", "edge", "lap", "reg", "mesh"}, fur terms {"fur_offsets",
           "fur_density", "fur"} (or {"fur_flow", "fur"}), texture {"tex"} (flow MSE or latent regression MSE;
           left out for a coat-descriptor flow when the batch has no "coat_descriptor" [B,35]: that flow trains
           with `pipeline train-texture`), "total" = w_mesh mesh + w_fur fur + w_tex tex (10, 1, 1). The AE is used frozen (no grad) to get z0.
         `generator` seeds the flow noise, t and CFG dropout (None: torch's global RNG)."""
         L = self.cfg.loss
-        if stage == "ae":
+        if phase == "ae":
             recon, z = self.ae(batch["texture"])
             out = ae_loss(recon, batch["texture"], z, batch["uv_mask"], L.ae_fg_weight, L.ae_latent_l2)
             out["total"] = out["ae"]
             return out
-        if stage != "joint":
-            raise AnimalLiftError(f"unknown training stage '{stage}'; use one of {', '.join(STAGES)}")
+        if phase != "joint":
+            raise AnimalLiftError(f"unknown training phase '{phase}'; use one of {', '.join(PHASES)}")
         enc = self.encode(batch["image"])
         out = self.head_losses(enc.tokens, batch)
         total = out.pop("total")
@@ -232,7 +232,7 @@ class AnimalLiftModel(nn.Module):
             total = total + L.w_fur * out["fur"]
         if self.texture_needs_descriptor and batch.get("coat_descriptor") is None:
             # a coat-descriptor flow trains afterwards on cached features (`pipeline train-texture`): the joint
-            # stage then trains the encoder and the heads only
+            # phase then trains the encoder and the heads only
             out["total"] = total
             return out
         with torch.no_grad():
@@ -246,7 +246,7 @@ class AnimalLiftModel(nn.Module):
                     heads: tuple[str, ...] = ("geometry", "fur")) -> dict[str, torch.Tensor]:
         """Losses of the regression heads on final tokens [B,L,D]: the mesh terms, the fur-head terms (when the
         model has a fur head, not a fur flow), "species_ce" (species prior, when batch has "species" int64 [B]
-        in the order of cfg.geometry.species) and "total" = w_mesh mesh + w_fur fur + species_weight species_ce. Shared by the joint stage
+        in the order of cfg.geometry.species) and "total" = w_mesh mesh + w_fur fur + species_weight species_ce. Shared by the joint phase
         and head training on cached tokens (animallift/train/heads.py), so both optimise the same objective."""
         L = self.cfg.loss
         total = tokens.new_zeros(())
@@ -273,27 +273,27 @@ class AnimalLiftModel(nn.Module):
             total = total + L.species_weight * out["species_ce"]
         return out, total
 
-    def set_stage(self, stage: str) -> None:
-        """requires_grad for one training stage: "ae" trains only the autoencoder; "joint" trains everything
+    def set_phase(self, phase: str) -> None:
+        """requires_grad for one training phase: "ae" trains only the autoencoder; "joint" trains everything
         except the AE and the frozen encoder blocks."""
-        if stage not in STAGES:
-            raise AnimalLiftError(f"unknown training stage '{stage}'; use one of {', '.join(STAGES)}")
+        if phase not in PHASES:
+            raise AnimalLiftError(f"unknown training phase '{phase}'; use one of {', '.join(PHASES)}")
         for p in self.parameters():
-            p.requires_grad_(stage == "joint")
+            p.requires_grad_(phase == "joint")
         for p in self.ae.parameters():
-            p.requires_grad_(stage == "ae")
-        if stage == "joint":
+            p.requires_grad_(phase == "ae")
+        if phase == "joint":
             self.encoder.freeze()
             for name in ("cls_token", "pos_embed", "reg_token"):
                 p = getattr(self.encoder.backbone, name, None)
                 if isinstance(p, nn.Parameter):
                     p.requires_grad_(False)
 
-    def param_groups(self, stage: str, lr: float) -> list[dict]:
-        """Optimizer parameter groups for `stage` (calls set_stage): [{"name", "params", "lr"}]. In "joint" the
+    def param_groups(self, phase: str, lr: float) -> list[dict]:
+        """Optimizer parameter groups for `phase` (calls set_phase): [{"name", "params", "lr"}]. In "joint" the
         unfrozen backbone blocks get lr * cfg.encoder.lr_scale (paper 0.1x)."""
-        self.set_stage(stage)
-        if stage == "ae":
+        self.set_phase(phase)
+        if phase == "ae":
             return [{"name": "ae", "params": list(self.ae.parameters()), "lr": lr}]
         backbone = self.encoder.backbone_trainable_parameters()
         ids = {id(p) for p in backbone}

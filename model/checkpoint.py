@@ -80,7 +80,7 @@ def save_checkpoint(directory: str | Path, model: AnimalLiftModel, cfg=None, tem
     cfg defaults to model.cfg, template_digest to model.template_digest; `extra` (JSON-able, e.g. the training
     step) is stored verbatim under "extra". ``half`` stores floating tensors as float16 (shipped weights: half
     the size; loading casts back to the model's float32). ``inference_only`` leaves out what only training
-    uses (the texture AE's encoder), for shipped weights; such a checkpoint predicts but cannot resume stage 1."""
+    uses (the texture AE's encoder), for shipped weights; such a checkpoint predicts but cannot resume phase 1."""
     from safetensors.torch import save_file
 
     directory = Path(directory)

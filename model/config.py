@@ -185,7 +185,7 @@ class AugmentConfig:
 
 @dataclass
 class TrainConfig:
-    """Training schedule (stage 1: AE; stage 2: heads + flow jointly with the AE frozen)."""
+    """Training schedule (phase 1: AE; phase 2: heads + flow jointly with the AE frozen)."""
     lr: float = 1e-4
     weight_decay: float = 0.01
     warmup_steps: int = 1000

@@ -8,14 +8,14 @@ from pathlib import Path
 def register(sub: argparse._SubParsersAction) -> None:
     from animallift.devices import device_arg
 
-    p = sub.add_parser("train", help="train the networks: stage 1 texture AE, stage 2 heads jointly (AE frozen)",
+    p = sub.add_parser("train", help="train the networks: phase 1 texture AE, phase 2 heads jointly (AE frozen)",
                        description="Train on a `pipeline datagen` folder (or the paper's released layout). "
                                    "Multi-GPU: torchrun --nproc_per_node G $(which pipeline) train ...")
     p.add_argument("--config", required=True, type=Path, help="model/training yaml, e.g. configs/cpu.yaml")
     p.add_argument("--data", required=True, type=Path, help="dataset folder (dataset.json) or paper layout root")
     p.add_argument("--out", required=True, type=Path, help="run folder (checkpoints, logs, val sheets)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its latest checkpoint")
-    p.add_argument("--steps", type=int, default=None, help="total steps of both stages (default: the config's)")
+    p.add_argument("--steps", type=int, default=None, help="total steps of both phases (default: the config's)")
     p.add_argument("--seed", type=int, default=None, help="replaces train.seed of the config")
     p.add_argument("--stop-after", type=int, default=None, metavar="STEP",
                    help="stop with a checkpoint after this step (a time-limited job); --resume continues")

@@ -8,7 +8,7 @@ from pathlib import Path
 def register(sub: argparse._SubParsersAction) -> None:
     from animallift.devices import device_arg
 
-    p = sub.add_parser("train-heads", help="stage 3: train the geometry and fur heads on cached frozen-encoder tokens",
+    p = sub.add_parser("train-heads", help="phase 3: train the geometry and fur heads on cached frozen-encoder tokens",
                        description="Freeze the encoder of a `pipeline train` checkpoint, encode every training "
                                    "sample once per augmented view, and train the geometry and fur heads on the "
                                    "cached tokens (MODEL.md). RUN/final holds each head at its lowest val loss.")

@@ -23,7 +23,7 @@ def checkpoint_dir(run: Path, step: int) -> Path:
     return run / "checkpoints" / f"step_{step:07d}"
 
 
-def save_run_checkpoint(run: Path, model, optimizer, step: int, stage: str, extra: dict,
+def save_run_checkpoint(run: Path, model, optimizer, step: int, phase: str, extra: dict,
                         generator: torch.Generator | None, keep: int = 3) -> Path:
     """Write checkpoint ``step`` (model + optimiser + RNG + generator + ``extra``) and point latest.json at it;
     keep the newest ``keep`` checkpoints (0 keeps all)."""
@@ -34,15 +34,15 @@ def save_run_checkpoint(run: Path, model, optimizer, step: int, stage: str, extr
     if tmp.exists():
         shutil.rmtree(tmp)
     tmp.mkdir(parents=True)
-    save_checkpoint(tmp, model, extra={"step": step, "stage": stage})
+    save_checkpoint(tmp, model, extra={"step": step, "phase": phase})
     extra = dict(extra)
     if generator is not None:
         extra["generator_state"] = generator.get_state().tolist()
-    save_train_state(tmp, optimizer, step, stage, extra)
+    save_train_state(tmp, optimizer, step, phase, extra)
     if final.exists():
         shutil.rmtree(final)
     tmp.rename(final)
-    atomic_write_json(run / LATEST, {"step": step, "stage": stage, "path": str(final.relative_to(run))})
+    atomic_write_json(run / LATEST, {"step": step, "phase": phase, "path": str(final.relative_to(run))})
     if keep > 0:
         older = sorted(p for p in (run / "checkpoints").glob("step_*") if p.is_dir() and p != final)
         for p in older[: max(0, len(older) - (keep - 1))]:

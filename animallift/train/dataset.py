@@ -1,6 +1,6 @@
 """Torch dataset over a dataset folder written by ``pipeline datagen`` (docs/contracts.md §2).
 
-One item is the batch dict ``animallift.model`` ``losses(batch, stage)`` reads (shapes per sample; the
+One item is the batch dict ``animallift.model`` ``losses(batch, phase)`` reads (shapes per sample; the
 DataLoader adds the batch dimension B):
 
     image         float32 [3,R,R]        photo-like render, RGB in [0,1] (augmented when an Augmenter is set)

@@ -54,18 +54,18 @@ def teardown(info: DistInfo) -> None:
 
 
 class LossModule(nn.Module):
-    """``forward(batch, stage, generator) = model.losses(...)``: DDP only syncs gradients of ``forward``."""
+    """``forward(batch, phase, generator) = model.losses(...)``: DDP only syncs gradients of ``forward``."""
 
     def __init__(self, model: nn.Module):
         super().__init__()
         self.model = model
 
-    def forward(self, batch: dict, stage: str, generator=None):
-        return self.model.losses(batch, stage, generator=generator)
+    def forward(self, batch: dict, phase: str, generator=None):
+        return self.model.losses(batch, phase, generator=generator)
 
 
 def wrap(model: nn.Module, info: DistInfo) -> nn.Module:
-    """LossModule(model), inside DDP when distributed (unused parameters allowed: each stage trains a subset)."""
+    """LossModule(model), inside DDP when distributed (unused parameters allowed: each phase trains a subset)."""
     module = LossModule(model)
     if info.enabled:
         from torch.nn.parallel import DistributedDataParallel

@@ -1,10 +1,10 @@
 """``pipeline train-heads``: train the geometry and fur heads on cached tokens of a frozen encoder.
 
-Stage 3 of the CPU recipe (MODEL.md). Stage 2 (``pipeline train``) adapts the encoder and trains the texture flow,
+Phase 3 of the CPU recipe (MODEL.md). Phase 2 (``pipeline train``) adapts the encoder and trains the texture flow,
 but a joint step costs ~3.4 s on 2 CPU cores, so it sees each sample only a few times. Here the encoder of the
-stage-2 checkpoint is frozen, every training sample is encoded once per augmented view (feature_cache.py), and
+phase-2 checkpoint is frozen, every training sample is encoded once per augmented view (feature_cache.py), and
 the two regression heads train for many epochs on those tokens at a fraction of the cost. The objective is the
-joint stage's own head objective (``AnimalLiftModel.head_losses``); everything else in the checkpoint (encoder,
+joint phase's own head objective (``AnimalLiftModel.head_losses``); everything else in the checkpoint (encoder,
 colour token, texture flow, autoencoder) is copied unchanged.
 
 RUN/ after a run:
@@ -245,7 +245,7 @@ def train_heads(opts: HeadTrainOptions, template=None) -> dict:
     if missing:
         raise InputError(f"selection loss {', '.join(missing)} is not a val loss of this model; use one of "
                          f"{', '.join(sorted(vals))}")
-    log.append({"step": 0, "stage": "heads", "split": "val", "lr": 0.0, **vals})
+    log.append({"step": 0, "phase": "heads", "split": "val", "lr": 0.0, **vals})
     best = {name: {"step": 0, "loss": vals[key], "state": _head_state(model, name)} for name, key in criteria.items()}
     first: dict[str, float] = {}
     sums: dict[str, float] = {}
@@ -275,13 +275,13 @@ def train_heads(opts: HeadTrainOptions, template=None) -> dict:
             row = {k: v / since for k, v in sums.items()}
             for k, v in row.items():
                 first.setdefault(k, v)
-            log.append({"step": done, "stage": "heads", "split": "train", "lr": lr, "time_s": round(now - t_last, 4),
+            log.append({"step": done, "phase": "heads", "split": "train", "lr": lr, "time_s": round(now - t_last, 4),
                         **row})
             bar.set_postfix(total=f"{row['total']:.4g}")
             sums, since, t_last = {}, 0, now
         if done % opts.val_every == 0 or done == opts.steps:
             vals = evaluate_heads(model, *caches["val"], targets["val"], 64, device, opts.heads)
-            log.append({"step": done, "stage": "heads", "split": "val", "lr": lr, **vals})
+            log.append({"step": done, "phase": "heads", "split": "val", "lr": lr, **vals})
             log.plot()
             for name, key in criteria.items():
                 if vals[key] < best[name]["loss"]:

@@ -1,6 +1,6 @@
 """The run's loss log: ``losses.jsonl`` (one object per logged step), ``losses.csv`` and ``loss_curve.png``.
 
-JSONL rows: {"step", "stage", "lr", "split": "train"|"val", "time_s", <loss name>: float, ...}. The CSV is
+JSONL rows: {"step", "phase", "lr", "split": "train"|"val", "time_s", <loss name>: float, ...}. The CSV is
 rewritten from the JSONL (columns: the union of keys, in first-seen order) whenever the curve is drawn, so it
 is always complete and atomically replaced. On resume the rows after the resumed step are dropped, so the log
 of a resumed run equals that of an uninterrupted one (up to time_s).
@@ -15,7 +15,7 @@ from pathlib import Path
 
 from animallift.train._io import atomic_write_bytes, atomic_write_text
 
-_META = ("step", "stage", "split", "lr", "time_s")
+_META = ("step", "phase", "split", "lr", "time_s")
 
 
 class LossLog:
@@ -67,7 +67,7 @@ class LossLog:
         return names
 
     def plot(self) -> None:
-        """One panel per loss (log y), train as a line, val as dots; the stage switch as a dashed line."""
+        """One panel per loss (log y), train as a line, val as dots; the phase switch as a dashed line."""
         self.write_csv()
         names = self.loss_names()
         if not names:
@@ -81,8 +81,8 @@ class LossLog:
         cols = min(4, len(names))
         rows = math.ceil(len(names) / cols)
         fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.4 * rows), squeeze=False)
-        ae_steps = [r["step"] for r in self.rows if r.get("stage") == "ae"]
-        switch = max(ae_steps) if ae_steps and any(r.get("stage") == "joint" for r in self.rows) else None
+        ae_steps = [r["step"] for r in self.rows if r.get("phase") == "ae"]
+        switch = max(ae_steps) if ae_steps and any(r.get("phase") == "joint" for r in self.rows) else None
         for ax, name in zip(axes.flat, names):
             for split, style in (("train", "-"), ("val", "o")):
                 pts = [(r["step"], r[name]) for r in self.rows

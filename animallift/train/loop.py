@@ -1,4 +1,4 @@
-"""``pipeline train``: stage 1 the texture autoencoder, stage 2 the heads jointly with the AE frozen.
+"""``pipeline train``: phase 1 the texture autoencoder, phase 2 the heads jointly with the AE frozen.
 
 RUN/ after a run:
     losses.jsonl, losses.csv, loss_curve.png     train rows every log_every steps (mean over those steps),
@@ -48,7 +48,7 @@ class TrainOptions:
     out: Path
     resume: bool = False
     steps: int | None = None
-    """Total steps over both stages (keeps the configured stage and warm-up ratios); None: the config's."""
+    """Total steps over both phases (keeps the configured phase and warm-up ratios); None: the config's."""
     seed: int | None = None
     """Replaces ``train.seed``."""
     device: str | None = None
@@ -101,7 +101,7 @@ def _resolve(opts: TrainOptions, template):
         saved = StagePlan(**meta["extra"]["plan"])
         plan = plan_from_config(cfg.train, opts.steps) if opts.steps is not None else saved
         if plan.ae_steps != saved.ae_steps or plan.warmup_steps != saved.warmup_steps:
-            raise InputError(f"--steps {opts.steps} changes the stage split or warm-up of {run} ({saved}); "
+            raise InputError(f"--steps {opts.steps} changes the phase split or warm-up of {run} ({saved}); "
                              "resume with the original --steps")
         return cfg, model, plan, int(meta["step"]), (tensors, meta)
     if ckpt is not None:
@@ -130,7 +130,7 @@ def ae_crop(batch: dict, side: int, seed: int, index: int) -> dict:
 
 
 @torch.no_grad()
-def validate(model, val_ds, stage: str, step: int, uv_mask, batch_size: int, opts: TrainOptions, run: Path,
+def validate(model, val_ds, phase: str, step: int, uv_mask, batch_size: int, opts: TrainOptions, run: Path,
              device, seed: int) -> dict:
     """Mean val losses over ``opts.val_batches`` batches and the sheet PNG; global RNGs are left untouched."""
     from torch.utils.data import DataLoader
@@ -147,15 +147,15 @@ def validate(model, val_ds, stage: str, step: int, uv_mask, batch_size: int, opt
                 break
             batch = _to_device(batch, device)
             batch["uv_mask"] = uv_mask
-            for k, v in model.losses(batch, stage, generator=g).items():
+            for k, v in model.losses(batch, phase, generator=g).items():
                 sums[k] = sums.get(k, 0.0) + float(v)
             n += 1
             first = batch if first is None else first
         k = min(opts.val_samples, first["image"].shape[0])
         sheet_batch = {key: v[:k] for key, v in first.items() if torch.is_tensor(v) and v.shape[0] == first["image"].shape[0]}
-        pred = predict_for_sheet(model, sheet_batch, stage, seed=seed)
+        pred = predict_for_sheet(model, sheet_batch, phase, seed=seed)
         write_sheet(run / "val" / f"step_{step:07d}.png", {k: v.cpu() for k, v in sheet_batch.items()}, pred,
-                    title=f"step {step} ({stage})")
+                    title=f"step {step} ({phase})")
     model.train(was_training)
     return {k: v / max(n, 1) for k, v in sums.items()}
 
@@ -175,7 +175,7 @@ def train(opts: TrainOptions, template=None) -> dict:
         raise InputError("nothing to train: train.ae_steps + train.joint_steps (or --steps) is 0")
     tc = cfg.train
     if cfg.flow.descriptor and plan.joint_steps > 0 and opts.progress and info.is_main:
-        print("note: flow.descriptor is set, so the joint stage trains the encoder and heads but not the texture "
+        print("note: flow.descriptor is set, so the joint phase trains the encoder and heads but not the texture "
               "flow; train that flow afterwards with `pipeline train-texture` (MODEL.md)", flush=True)
     device = info.device
     model.to(device).train()
@@ -208,7 +208,7 @@ def train(opts: TrainOptions, template=None) -> dict:
         log.truncate(start + 1)  # rows up to the checkpoint step stay; later ones are redone
     bar = tqdm(total=plan.total, initial=start, disable=not (opts.progress and info.is_main), desc="train",
                dynamic_ncols=True)
-    optimizer, net, stage_now = None, None, None
+    optimizer, net, phase_now = None, None, None
     sums: dict[str, float] = {}
     since_log, t_start, t_last = 0, time.perf_counter(), time.perf_counter()
     last_ckpt = None
@@ -218,21 +218,22 @@ def train(opts: TrainOptions, template=None) -> dict:
                            info.world_size, pin_memory=device.type == "cuda")
     batches = iter(loader)
     for step in range(start, stop):
-        stage = plan.stage_at(step)
-        if stage != stage_now:
-            optimizer = make_optimizer(model, stage, tc, mask)
-            if resume is not None and step == start and resume[1]["stage"] == stage and "optimizer" in resume[1]:
+        phase = plan.phase_at(step)
+        if phase != phase_now:
+            optimizer = make_optimizer(model, phase, tc, mask)
+            if resume is not None and step == start and resume[1].get("phase", resume[1].get("stage")) == phase \
+                    and "optimizer" in resume[1]:  # "stage": the name in runs written before it was "phase"
                 load_optimizer_state(optimizer, resume[0], resume[1]["optimizer"])
-            net, stage_now = distributed.wrap(model, info), stage
+            net, phase_now = distributed.wrap(model, info), phase
         lr = apply_lr(optimizer, plan, step)
         for a in range(accum):
             mb = _to_device(next(batches), device)
             mb["uv_mask"] = uv_mask
-            if stage == "ae" and int(getattr(tc, "ae_crop", 0) or 0) > 0:
+            if phase == "ae" and int(getattr(tc, "ae_crop", 0) or 0) > 0:
                 mb = ae_crop(mb, int(tc.ae_crop), int(tc.seed), step * accum + a)
             sync = net.no_sync() if info.enabled and a < accum - 1 else contextlib.nullcontext()
             with sync:
-                losses = net(mb, stage, generator)
+                losses = net(mb, phase, generator)
                 (losses["total"] / accum).backward()
             for k, v in losses.items():
                 sums[k] = sums.get(k, 0.0) + float(v.detach()) / accum
@@ -248,20 +249,20 @@ def train(opts: TrainOptions, template=None) -> dict:
             now = time.perf_counter()
             row = {k: v / since_log for k, v in sums.items()}
             for k, v in row.items():
-                first_logged.setdefault(f"{stage}/{k}", v)
-            log.append({"step": done, "stage": stage, "split": "train", "lr": lr,
+                first_logged.setdefault(f"{phase}/{k}", v)
+            log.append({"step": done, "phase": phase, "split": "train", "lr": lr,
                         "time_s": round(now - t_last, 4), **row})
-            bar.set_postfix(stage=stage, total=f"{row['total']:.4g}", lr=f"{lr:.2e}")
+            bar.set_postfix(phase=phase, total=f"{row['total']:.4g}", lr=f"{lr:.2e}")
             sums, since_log, t_last = {}, 0, now
         if info.is_main and val_ds is not None and (done % max(1, int(tc.val_every)) == 0 or boundary):
-            vals = validate(model, val_ds, stage, done, uv_mask, batch, opts, run, device, int(tc.seed))
-            log.append({"step": done, "stage": stage, "split": "val", "lr": lr, **vals})
+            vals = validate(model, val_ds, phase, done, uv_mask, batch, opts, run, device, int(tc.seed))
+            log.append({"step": done, "phase": phase, "split": "val", "lr": lr, **vals})
             if done != stop:  # the last one is drawn after the loop
                 log.plot()
         if done % max(1, int(tc.ckpt_every)) == 0 or boundary or done == stop:
             if info.is_main:
                 extra = {"plan": dataclasses.asdict(plan), "seed": int(tc.seed), "world_size": info.world_size}
-                last_ckpt = save_run_checkpoint(run, model, optimizer, done, stage, extra, generator,
+                last_ckpt = save_run_checkpoint(run, model, optimizer, done, phase, extra, generator,
                                                 opts.keep_checkpoints)
                 log.write_csv()
             distributed.barrier(info)
@@ -271,7 +272,7 @@ def train(opts: TrainOptions, template=None) -> dict:
                "seconds": round(time.perf_counter() - t_start, 2)}
     if info.is_main:
         summary["steps_per_s"] = round((stop - start) / max(summary["seconds"], 1e-9), 3)
-        summary["last"] = {f"{r['stage']}/{k}": v for r in log.rows if r.get("split") == "train"
+        summary["last"] = {f"{r['phase']}/{k}": v for r in log.rows if r.get("split") == "train"
                            for k, v in r.items() if isinstance(v, float) and k not in ("lr", "time_s")}
         summary["first"] = first_logged
         if last_ckpt is not None and stop == plan.total:

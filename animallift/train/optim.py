@@ -1,8 +1,8 @@
-"""Optimiser, learning-rate schedule and the two training stages.
+"""Optimiser, learning-rate schedule and the two training phases.
 
-Stage 1 ("ae") trains the texture autoencoder alone; stage 2 ("joint") trains the geometry, fur and texture-flow
-heads (and the unfrozen encoder blocks at ``lr · encoder.lr_scale``) with the autoencoder frozen. Each stage has
-its own AdamW and its own schedule: linear warm-up then cosine decay to 0 over the stage.
+Phase 1 ("ae") trains the texture autoencoder alone; phase 2 ("joint") trains the geometry, fur and texture-flow
+heads (and the unfrozen encoder blocks at ``lr · encoder.lr_scale``) with the autoencoder frozen. Each phase has
+its own AdamW and its own schedule: linear warm-up then cosine decay to 0 over the phase.
 
 The schedule is a pure function of the step, so resuming needs only the step (no scheduler object to save).
 """
@@ -14,13 +14,13 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
-STAGES = ("ae", "joint")
+PHASES = ("ae", "joint")
 _AE_ATTRS = ("autoencoder", "texture_ae", "ae")
 
 
 @dataclass(frozen=True)
 class StagePlan:
-    """Step ranges of the two stages: global steps [0, ae_steps) are "ae", [ae_steps, total) are "joint"."""
+    """Step ranges of the two phases: global steps [0, ae_steps) are "ae", [ae_steps, total) are "joint"."""
 
     ae_steps: int
     joint_steps: int
@@ -30,15 +30,15 @@ class StagePlan:
     def total(self) -> int:
         return self.ae_steps + self.joint_steps
 
-    def stage_at(self, step: int) -> str:
+    def phase_at(self, step: int) -> str:
         return "ae" if step < self.ae_steps else "joint"
 
-    def stage_range(self, stage: str) -> tuple[int, int]:
-        return (0, self.ae_steps) if stage == "ae" else (self.ae_steps, self.total)
+    def phase_range(self, phase: str) -> tuple[int, int]:
+        return (0, self.ae_steps) if phase == "ae" else (self.ae_steps, self.total)
 
     def lr_factor(self, step: int) -> float:
         """Multiplier of the base lr at global ``step``: warm-up (step+1)/w, then cosine from 1 to 0."""
-        start, end = self.stage_range(self.stage_at(step))
+        start, end = self.phase_range(self.phase_at(step))
         length, local = max(1, end - start), step - start
         warm = min(self.warmup_steps, max(1, length // 2))
         if local < warm:
@@ -49,7 +49,7 @@ class StagePlan:
 
 def plan_from_config(train_cfg, steps: int | None = None) -> StagePlan:
     """From ``cfg.train`` (ae_steps, joint_steps, warmup_steps). ``steps`` (the CLI's --steps) replaces the total,
-    keeping the configured ratio of the stages and of the warm-up; a stage configured with 0 steps stays at 0."""
+    keeping the configured ratio of the phases and of the warm-up; a phase configured with 0 steps stays at 0."""
     ae, joint, warm = int(train_cfg.ae_steps), int(train_cfg.joint_steps), int(train_cfg.warmup_steps)
     if steps is not None:
         total = max(1, ae + joint)
@@ -67,24 +67,24 @@ def _ae_module(model: nn.Module) -> nn.Module | None:
     return None
 
 
-def param_groups(model: nn.Module, stage: str, lr: float, weight_decay: float) -> list[dict]:
-    """AdamW parameter groups for ``stage``, each with a ``name``, its ``lr`` and a ``base_lr``.
+def param_groups(model: nn.Module, phase: str, lr: float, weight_decay: float) -> list[dict]:
+    """AdamW parameter groups for ``phase``, each with a ``name``, its ``lr`` and a ``base_lr``.
 
-    Uses ``model.param_groups(stage, lr)`` when the model defines it (``animallift.model``: dicts with ``name``,
-    ``params``, ``lr``; it also sets requires_grad for the stage); otherwise: "ae" -> the autoencoder's parameters; "joint" -> every trainable parameter outside
+    Uses ``model.param_groups(phase, lr)`` when the model defines it (``animallift.model``: dicts with ``name``,
+    ``params``, ``lr``; it also sets requires_grad for the phase); otherwise: "ae" -> the autoencoder's parameters; "joint" -> every trainable parameter outside
     the autoencoder, with the encoder backbone's unfrozen blocks (``encoder.backbone_trainable_parameters()``)
     in their own group at ``encoder.lr_scale``.
     """
-    if stage not in STAGES:
-        raise ValueError(f"unknown stage {stage!r}")
+    if phase not in PHASES:
+        raise ValueError(f"unknown phase {phase!r}")
     if hasattr(model, "param_groups") and callable(model.param_groups):
-        groups = [dict(g) for g in model.param_groups(stage, lr)]
+        groups = [dict(g) for g in model.param_groups(phase, lr)]
         for g in groups:
             g.setdefault("lr_scale", float(g.get("lr", lr)) / lr if lr else 1.0)
     else:
         ae = _ae_module(model)
         ae_ids = {id(p) for p in ae.parameters()} if ae is not None else set()
-        if stage == "ae":
+        if phase == "ae":
             groups = [{"name": "autoencoder", "params": [p for p in ae.parameters()] if ae is not None else []}]
         else:
             enc = getattr(model, "encoder", None)
@@ -104,12 +104,12 @@ def param_groups(model: nn.Module, stage: str, lr: float, weight_decay: float) -
         out.append({"params": params, "name": str(g.get("name", f"group{i}")), "lr": lr * scale,
                     "base_lr": lr * scale, "weight_decay": float(g.get("weight_decay", weight_decay))})
     if not out:
-        raise ValueError(f"model has no trainable parameters for stage {stage!r}")
+        raise ValueError(f"model has no trainable parameters for phase {phase!r}")
     return out
 
 
-def set_stage_trainable(model: nn.Module, stage: str, groups: list[dict]) -> None:
-    """requires_grad on exactly the parameters the stage optimises (the frozen AE gets no gradients in "joint";
+def set_phase_trainable(model: nn.Module, phase: str, groups: list[dict]) -> None:
+    """requires_grad on exactly the parameters the phase optimises (the frozen AE gets no gradients in "joint";
     the heads get none in "ae"), so backward does no wasted work."""
     keep = {id(p) for g in groups for p in g["params"]}
     for p in model.parameters():
@@ -118,16 +118,16 @@ def set_stage_trainable(model: nn.Module, stage: str, groups: list[dict]) -> Non
 
 def trainable_mask(model: nn.Module) -> dict[str, bool]:
     """The model's own choice of trainable parameters (frozen backbone blocks off), taken once after building:
-    stages toggle requires_grad, so the second stage must start again from this mask."""
+    phases toggle requires_grad, so the second phase must start again from this mask."""
     return {name: p.requires_grad for name, p in model.named_parameters()}
 
 
-def make_optimizer(model: nn.Module, stage: str, train_cfg, mask: dict[str, bool]) -> torch.optim.AdamW:
-    """AdamW over the stage's groups; first restores ``mask`` (from :func:`trainable_mask`)."""
+def make_optimizer(model: nn.Module, phase: str, train_cfg, mask: dict[str, bool]) -> torch.optim.AdamW:
+    """AdamW over the phase's groups; first restores ``mask`` (from :func:`trainable_mask`)."""
     for name, p in model.named_parameters():
         p.requires_grad_(mask.get(name, False))
-    groups = param_groups(model, stage, float(train_cfg.lr), float(train_cfg.weight_decay))
-    set_stage_trainable(model, stage, groups)
+    groups = param_groups(model, phase, float(train_cfg.lr), float(train_cfg.weight_decay))
+    set_phase_trainable(model, phase, groups)
     return torch.optim.AdamW(groups, lr=float(train_cfg.lr), betas=(0.9, 0.999), eps=1e-8,
                              weight_decay=float(train_cfg.weight_decay))
 

@@ -1,7 +1,7 @@
 """Training state for exact resume, without pickle: tensors in safetensors, everything else in JSON.
 
 ``train_state.safetensors`` holds the AdamW moments (``optim.<param index>.<key>``) and the RNG states
-(``rng.torch``, ``rng.cuda.<device>``, ``rng.numpy``); ``train_state.json`` holds the step, the stage, the
+(``rng.torch``, ``rng.cuda.<device>``, ``rng.numpy``); ``train_state.json`` holds the step, the phase, the
 optimiser's param-group hyper-parameters, the non-tensor per-parameter state, numpy's and Python's RNG
 positions, and whatever the loop adds under ``extra``.
 """
@@ -94,14 +94,14 @@ def set_rng_state(tensors: dict[str, torch.Tensor], meta: dict) -> None:
     random.setstate((py["version"], tuple(py["state"]), py["gauss"]))
 
 
-def save_train_state(folder: str | Path, optimizer: torch.optim.Optimizer | None, step: int, stage: str,
+def save_train_state(folder: str | Path, optimizer: torch.optim.Optimizer | None, step: int, phase: str,
                      extra: dict | None = None) -> None:
     """Write train_state.{safetensors,json} into ``folder`` (atomically, file by file)."""
     from safetensors.torch import save
 
     folder = Path(folder)
     tensors, rng_meta = rng_state()
-    meta = {"version": STATE_VERSION, "step": int(step), "stage": stage, "rng": rng_meta, "extra": extra or {}}
+    meta = {"version": STATE_VERSION, "step": int(step), "phase": phase, "rng": rng_meta, "extra": extra or {}}
     if optimizer is not None:
         opt_tensors, meta["optimizer"] = optimizer_state(optimizer)
         tensors.update(opt_tensors)

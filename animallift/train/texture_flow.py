@@ -10,7 +10,7 @@ Three phases, each resumable and skipped when done:
    (:func:`animallift.photo.coat_colour.animal_descriptor`: the same code that reads a photo under the
    recognizer's mask). Independent of the AE, so it can run in a second process beside phase 1.
 3. ``flow`` — the AE latents of the GT textures are cached, and a fresh flow UNet trains on (context, descriptor,
-   latent) rows: the joint stage's own texture objective (:meth:`AnimalLiftModel.texture_flow_loss`, CFG dropout
+   latent) rows: the joint phase's own texture objective (:meth:`AnimalLiftModel.texture_flow_loss`, CFG dropout
    of context and descriptor together). Every ``val_every`` steps: the val flow loss and the real metric — UV L1
    of textures sampled by the inference path (:meth:`AnimalLiftModel.sample_latent_from_context`, then
    ``decode_texture``) against the GT on the first ``val_textures`` val samples. The published flow is the one
@@ -175,7 +175,7 @@ class _Phase:
         return True
 
     def lr_at(self, step: int) -> float:
-        """Linear warm-up then cosine to 0 over the phase (the schedule of `pipeline train`'s stages)."""
+        """Linear warm-up then cosine to 0 over the phase (the schedule of `pipeline train`'s phases)."""
         from animallift.train.optim import StagePlan
 
         return self.lr * StagePlan(0, self.steps, self.opts.warmup_steps).lr_factor(step)
@@ -205,7 +205,7 @@ def train_ae(model, train_ds, val_ds, template, opts: TextureTrainOptions) -> di
     """Phase 1 -> {"steps", "val_psnr" (last), "seconds"}."""
     from animallift.train.loop import ae_crop
 
-    model.set_stage("ae")
+    model.set_phase("ae")
     ph = _Phase(opts.out, "ae", model, list(model.ae.parameters()), opts.ae_lr, opts.ae_steps, opts, template)
     ph.resume()
     uv = _uv_mask(template, model.cfg.autoencoder.resolution)
@@ -218,7 +218,7 @@ def train_ae(model, train_ds, val_ds, template, opts: TextureTrainOptions) -> di
         model.train()
         loss = model.losses(batch, "ae", ph.generator)
         ph.update(loss["total"])
-        row = {"step": ph.step, "stage": "ae", "train/ae": loss["ae"].item(), "lr": ph.lr_at(ph.step - 1)}
+        row = {"step": ph.step, "phase": "ae", "train/ae": loss["ae"].item(), "lr": ph.lr_at(ph.step - 1)}
         if ph.step % opts.ae_val_every == 0 or ph.step == opts.ae_steps:
             model.eval()
             with torch.no_grad():
@@ -341,7 +341,7 @@ def train_flow(model, train_ds, val_ds, template, opts: TextureTrainOptions) -> 
     uv_tex = _uv_mask(template, model.cfg.autoencoder.resolution)
     k = min(opts.val_textures, len(val_ds))
     val_gt = _textures(val_ds, range(k))
-    model.set_stage("joint")
+    model.set_phase("joint")
     for p in model.parameters():
         p.requires_grad_(False)
     for p in model.flow.parameters():
@@ -366,7 +366,7 @@ def train_flow(model, train_ds, val_ds, template, opts: TextureTrainOptions) -> 
 
     if ph.step == 0 and best["step"] is None:
         v = validate()
-        ph.log.append({"step": 0, "stage": "flow", "val/flow": v["val/flow"], "val/uv_l1": v["val/uv_l1"]})
+        ph.log.append({"step": 0, "phase": "flow", "val/flow": v["val/flow"], "val/uv_l1": v["val/uv_l1"]})
         _say(opts, f"flow step 0: val flow {v['val/flow']:.4f}, val UV L1 {v['val/uv_l1']:.4f}")
     while ph.step < opts.flow_steps:
         rows = torch.from_numpy(np.random.default_rng([opts.seed, 7, ph.step]).integers(0, n, opts.batch_size))
@@ -374,14 +374,14 @@ def train_flow(model, train_ds, val_ds, template, opts: TextureTrainOptions) -> 
         loss = model.texture_flow_loss(tr_c["context"][rows].float(), tr_z[rows], uv_tex, tr_c["descriptor"][rows],
                                        ph.generator)
         ph.update(loss)
-        row = {"step": ph.step, "stage": "flow", "train/flow": loss.item(), "lr": ph.lr_at(ph.step - 1)}
+        row = {"step": ph.step, "phase": "flow", "train/flow": loss.item(), "lr": ph.lr_at(ph.step - 1)}
         if ph.step % opts.val_every == 0 or ph.step == opts.flow_steps:
             v = validate()
             row.update({"val/flow": v["val/flow"], "val/uv_l1": v["val/uv_l1"]})
             ph.checkpoint({"val_uv_l1": v["val/uv_l1"]})
             if v["val/uv_l1"] < best["val_l1"]:
                 best = {"step": ph.step, "val_l1": v["val/uv_l1"]}
-                save_checkpoint(opts.out / "best", model, extra={"step": ph.step, "stage": "flow",
+                save_checkpoint(opts.out / "best", model, extra={"step": ph.step, "phase": "flow",
                                                                  "val_uv_l1": v["val/uv_l1"]})
                 atomic_write_json(best_file, best)
                 write_val_sheet(opts.out / "flow" / "val_sheet.png", val_gt[:6], v["textures"][:6],

@@ -1,6 +1,6 @@
 """Validation sheet: predictions next to ground truth, one row per validation sample, as a PNG.
 
-Columns: input photo | GT texture | predicted texture (stage "ae": the autoencoder's reconstruction; stage
+Columns: input photo | GT texture | predicted texture (phase "ae": the autoencoder's reconstruction; phase
 "joint": sampled by the texture flow, seeded) | GT fur density | predicted fur density | per-vertex error of
 the predicted mesh (side view, canonical +X right / +Z up, colour = L1 error in cm).
 """
@@ -16,10 +16,10 @@ from animallift.train._io import atomic_write_bytes
 
 
 @torch.no_grad()
-def predict_for_sheet(model, batch: dict, stage: str, seed: int = 0) -> dict[str, np.ndarray]:
+def predict_for_sheet(model, batch: dict, phase: str, seed: int = 0) -> dict[str, np.ndarray]:
     """Predictions of ``model`` (unwrapped, eval mode) for a batch -> numpy arrays for :func:`write_sheet`."""
     out: dict[str, np.ndarray] = {}
-    if stage == "ae":
+    if phase == "ae":
         out["texture"] = model.decode_texture(model.encode_texture(batch["texture"])).cpu().numpy()
         return out
     enc = model.encode(batch["image"])

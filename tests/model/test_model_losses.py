@@ -71,7 +71,7 @@ def test_joint_loss_keys_and_total(tiny_cfg, template):
     for k in ("vert", "edge", "lap", "reg", "mesh", "fur_offsets", "fur_density", "fur", "tex", "total"):
         assert k in out and out[k].ndim == 0 and torch.isfinite(out[k])
     assert torch.allclose(out["total"], 10 * out["mesh"] + out["fur"] + out["tex"])
-    with pytest.raises(AnimalLiftError, match="unknown training stage"):
+    with pytest.raises(AnimalLiftError, match="unknown training phase"):
         m.losses({}, "heads")
 
 

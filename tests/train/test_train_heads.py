@@ -1,4 +1,4 @@
-"""Stage 3, head training on cached frozen-encoder tokens (train/heads.py, train/feature_cache.py), at the tiny
+"""Phase 3, head training on cached frozen-encoder tokens (train/heads.py, train/feature_cache.py), at the tiny
 config on a generated dataset."""
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def data(tmp_path_factory, template):
 
 @pytest.fixture(scope="module")
 def init_ckpt(tmp_path_factory, data, template) -> Path:
-    """A 4-step `pipeline train` run of the tiny config (stage 2 output that stage 3 starts from)."""
+    """A 4-step `pipeline train` run of the tiny config (phase 2 output that phase 3 starts from)."""
     tmp = tmp_path_factory.mktemp("init")
     cfg = tmp / "tiny.yaml"
     cfg.write_text(yaml.safe_dump(_tiny_cfg()))

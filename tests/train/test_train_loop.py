@@ -50,16 +50,16 @@ def test_smoke_run_writes_every_artefact(tmp_path, data, template):
     rows = [json.loads(line) for line in (out / "losses.jsonl").read_text().splitlines()]
     train_rows = [r for r in rows if r["split"] == "train"]
     assert [r["step"] for r in train_rows] == [2, 4, 6, 8]
-    assert {r["stage"] for r in train_rows[:2]} == {"ae"} and {r["stage"] for r in train_rows[2:]} == {"joint"}
+    assert {r["phase"] for r in train_rows[:2]} == {"ae"} and {r["phase"] for r in train_rows[2:]} == {"joint"}
     assert all(torch.isfinite(torch.tensor(r["total"])) for r in rows)
     assert {"vert", "fur", "tex"} <= set(train_rows[-1]) and "ae_recon" in train_rows[0]
     assert json.loads((out / "final/config.json").read_text())["template_digest"] == template.digest
     header = (out / "losses.csv").read_text().splitlines()[0].split(",")
-    assert header[:4] == ["step", "stage", "split", "lr"] and "ae_recon" in header and "vert" in header
-    # the AE is frozen in stage 2: its weights at step 8 equal those at the end of stage 1 (step 4 checkpoint)
+    assert header[:4] == ["step", "phase", "split", "lr"] and "ae_recon" in header and "vert" in header
+    # the AE is frozen in phase 2: its weights at step 8 equal those at the end of phase 1 (step 4 checkpoint)
     w_final = weights(out / "final")
     state4 = json.loads((out / "checkpoints/step_0000004/train_state.json").read_text())
-    assert state4["stage"] == "ae"
+    assert state4["phase"] == "ae"
     w4 = weights(out / "checkpoints/step_0000004")
     ae_keys = [k for k in w4 if k.startswith("ae.")]
     assert ae_keys and all(torch.equal(w4[k], w_final[k]) for k in ae_keys)
@@ -80,7 +80,7 @@ def test_exact_resume(tmp_path, data, template):
     strip = lambda p: [{k: v for k, v in json.loads(x).items() if k != "time_s"}
                        for x in (p / "losses.jsonl").read_text().splitlines()]
     assert strip(full) == strip(part)
-    with pytest.raises(InputError, match="changes the stage split"):
+    with pytest.raises(InputError, match="changes the phase split"):
         train(TrainOptions(cfg, data, part, steps=20, progress=False, resume=True), template)
 
 
