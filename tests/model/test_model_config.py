@@ -46,6 +46,11 @@ def test_bad_types_and_values():
     with pytest.raises(ConfigError, match="flow.mode 'diffusion' unknown"):
         config_from_dict({"flow": {"mode": "diffusion"}})
     assert config_from_dict({"loss": {"lambda_reg": 1}}).loss.lambda_reg == 1.0  # int accepted for float
+    # the validator the pipeline's params use (animallift.typed_data): NaN refused, list items checked
+    with pytest.raises(ConfigError, match=r"flow.cfg_scale: must be a finite number, got nan"):
+        config_from_dict({"flow": {"cfg_scale": float("nan")}})
+    with pytest.raises(ConfigError, match=r"flow.channels\[1\]: expected int, got str 'x'"):
+        config_from_dict({"flow": {"channels": [32, "x", 128]}})
 
 
 def test_missing_file(tmp_path):
