@@ -1,6 +1,6 @@
 """Torch dataset over a dataset folder written by ``pipeline datagen`` (docs/contracts.md §2).
 
-One item is the batch dict ``animallift.model`` ``losses(batch, stage)`` reads (shapes per sample; the
+One item is the batch dict ``animallift.model`` ``losses(batch, phase)`` reads (shapes per sample; the
 DataLoader adds the batch dimension B):
 
     image         float32 [3,R,R]        photo-like render, RGB in [0,1] (augmented when an Augmenter is set)
@@ -28,13 +28,13 @@ import torch.nn.functional as F
 from torch.utils.data import Dataset
 
 from animallift.errors import InputError, TopologyMismatchError
+from animallift.synth.datagen_io import SPLITS
 from animallift.train._io import load_npz, read_image_u8, read_json
 from animallift.train.resample import dequantise_offsets, resample_fur_grid, resample_strand_points, resize_texture
 from animallift.train.spec import TargetSpec
 
 DATASET_FORMAT = "animallift-dataset"
 DATASET_VERSION = 1
-SPLITS = ("train", "val", "test")
 _SAMPLE_ID = re.compile(r"^\d{6}$")
 
 

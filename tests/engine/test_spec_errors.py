@@ -57,6 +57,10 @@ CASES = [
     ("schema version", lambda d: d.__setitem__("version", 2), r"version: expected 1, got 2"),
     ("self input", lambda d: d["stages"]["encode"].__setitem__("inputs", {"image": "encode"}),
      r"stages\.encode\.inputs\.image: stage cannot be its own input \(cycle encode → encode\)"),
+    ("input of another type", lambda d: d["stages"]["usd_export"].__setitem__(
+        "inputs", {"geometry": "geometry", "ae_decode": "geometry", "strand_rebuild": "strand_rebuild"}),
+     r"stages\.usd_export\.inputs\.ae_decode: stage 'geometry' gives Mesh, but 'toy_usd' takes Image there; "
+     r"bind ae_decode to a stage that gives Image"),
 ]
 
 
@@ -76,8 +80,12 @@ def test_cycle(registry):
         reg.add(d)
     # an encode that consumes geometry: encode -> geometry -> encode
     e = DECLS[0]
-    reg.add(declare(stage="encode", implementation="toy_encode2", version="1", inputs=("geometry",),
-                    params=e.params, codec="npz", code=e.code, fn=lambda p, *, geometry: geometry))
+    from engine_toy import EncodeP, Features, Mesh
+
+    def encode2(p: EncodeP, *, geometry: Mesh) -> Features:
+        return Features(geometry.vertices[:, 0])
+
+    reg.add(declare(stage="encode", implementation="toy_encode2", version="1", code=e.code, fn=encode2))
     data = copy.deepcopy(toy_pipeline())
     data["stages"]["encode"] = {"implementation": "toy_encode2", "inputs": ["geometry"]}
     with pytest.raises(SpecError, match=r"stages: cycle (encode → geometry → encode|geometry → encode → geometry)"):

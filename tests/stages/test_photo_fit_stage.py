@@ -1,5 +1,6 @@
 """The photo_fit stage through its declaration (the output contract is checked on every call), what usd_export
 makes of it (asset.json block in the USD frame, the low-IoU warning), and its place in pipeline.yaml."""
+import re
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,7 @@ pytest.importorskip("torch")
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _recognition(mask: np.ndarray) -> dict:
+def _recognition(mask: np.ndarray):
     from animallift.recognize.recognition import Recognition
 
     rows, cols = np.nonzero(mask)
@@ -21,7 +22,7 @@ def _recognition(mask: np.ndarray) -> dict:
 
     rec = Recognition(probs, np.zeros(len(load_breeds()), np.float32), np.arange(5), np.full(5, 0.2, np.float32),
                       1.0, box.astype(np.int64), box, mask, False, 0.25)
-    return rec.to_arrays()
+    return rec
 
 
 def test_stage_output_meets_its_declaration():
@@ -29,7 +30,9 @@ def test_stage_output_meets_its_declaration():
     from animallift.engine.stage import StageContext
     from animallift.fit.camera import project
     from animallift.fit.silhouette import hard_silhouette
-    from animallift.stages.photo_fit import DECLARATION, PhotoFitParams
+    from animallift.parts import Geometry
+    from animallift.fit.fitter import FitConfig
+    from animallift.stages.photo_fit import DECLARATION
 
     t = load_template()
     # an exact mask: the template seen from its left side by a known camera
@@ -39,23 +42,23 @@ def test_stage_output_meets_its_declaration():
     M[:3, 3] = [0.0, 0.45, 1.8]
     xy, z = project(t.vertices, K, M)
     mask = (hard_silhouette(xy, z, t.faces, 80, 96) * 255).astype(np.uint8)
-    params = PhotoFitParams(res=48, steps=10, camera_steps=5, keep=1)
-    out = DECLARATION(params, {"recognize": _recognition(mask), "geometry": {"vertices": t.vertices,
-                                                                              "joints": t.joints}},
+    params = FitConfig(res=48, steps=10, camera_steps=5, keep=1)
+    out = DECLARATION(params, {"recognize": _recognition(mask), "geometry": Geometry(t.vertices, t.joints)},
                       StageContext("photo_fit", "k", Path(".")))
-    assert list(out["image_size"]) == [96, 80]
-    assert 0.3 < float(out["iou"]) <= 1.0  # a short fit of an easy view
-    assert out["K"][0, 0] == pytest.approx(0.5 * 96 / np.tan(np.radians(55.0) / 2))
+    assert list(out.image_size) == [96, 80]
+    assert 0.3 < out.iou <= 1.0  # a short fit of an easy view
+    assert out.K[0, 0] == pytest.approx(0.5 * 96 / np.tan(np.radians(55.0) / 2))
 
 
 def test_usd_export_block_and_warning():
     from animallift.fit.report import LOW_IOU, fit_warning, photo_fit_summary
+    from animallift.parts import CameraFit
     from animallift.recognize.recognition import add_warnings
 
     M = np.eye(4)
     M[:3, 3] = [0.1, 0.2, 3.0]
-    fit = {"image_size": np.array([640, 480]), "K": np.diag([500.0, 500.0, 1.0]), "canonical_to_camera": M,
-           "iou": np.float32(0.42)}
+    fit = CameraFit(image_size=np.array([640, 480]), K=np.diag([500.0, 500.0, 1.0]), canonical_to_camera=M,
+                    iou=0.42, pose=np.zeros((35, 3), np.float32), trans=np.zeros(3, np.float32))
     s = photo_fit_summary(fit, "Y")
     assert set(s) == {"image_size", "K", "world_to_camera", "iou"} and s["image_size"] == [640, 480]
     # a USD Y-up point (x, y, z) is the canonical (x, -z, y): the matrix takes USD points to the same camera point
@@ -78,3 +81,20 @@ def test_pipeline_places_photo_fit_after_geometry():
         assert spec.stages["photo_fit"].inputs == {"recognize": "recognize", "geometry": "geometry"}
         assert order.index("geometry") < order.index("photo_fit") < order.index("usd_export")
         assert spec.stages["usd_export"].inputs["photo_fit"] == "photo_fit"
+
+
+@pytest.mark.parametrize("override, words", [
+    ("photo_fit.poses=[stand, sitt]", "--set photo_fit: poses: unknown pose 'sitt'"),
+    ("photo_fit.azimuths=[]", "azimuths: give at least one camera azimuth"),
+    ("photo_fit.lr_pose=0", "--set photo_fit.lr_pose: must be > 0.0 and <= 1.0, got 0.0"),
+])
+def test_the_fitters_config_is_the_stage_params(override, words):
+    """FitConfig is photo_fit's params class: every field is a --set param, checked before anything runs."""
+    from animallift.engine.errors import SpecError
+    from animallift.engine.spec import load_spec
+    from animallift.fit.fitter import FitConfig
+
+    spec = load_spec(ROOT / "pipeline.yaml", overrides=("photo_fit.margin=0.2",))
+    assert isinstance(spec.stages["photo_fit"].params, FitConfig) and spec.stages["photo_fit"].params.margin == 0.2
+    with pytest.raises(SpecError, match=re.escape(words)):
+        load_spec(ROOT / "pipeline.yaml", overrides=(override,))

@@ -7,7 +7,8 @@ Kinds:
   studio    seamless studio sweep: vertical gradient + vignette + grain.
   photo     a full-frame crop of a texture photo (or a user photo), rotated, scaled, tinted, defocused.
   noise     multi-octave coloured value noise (clutter-like).
-User photos (`photo_dir`) are read with OpenImageIO (any format it reads; 8-bit sRGB assumed).
+User photos (`photo_dir`) are read with :func:`animallift.imaging.read_pixels` (any format OpenImageIO reads;
+8-bit sRGB assumed).
 """
 from __future__ import annotations
 
@@ -19,6 +20,8 @@ from pathlib import Path
 import numpy as np
 import torch
 import torch.nn.functional as F
+
+from animallift.blur import gaussian_blur
 
 from ...errors import InputError
 from .camera import Camera
@@ -81,15 +84,13 @@ def _list_photos(photo_dir: str) -> tuple[str, ...]:
 
 
 def read_photo(path: str) -> torch.Tensor:
-    """Read an image with OpenImageIO → sRGB float32 [H,W,3] in [0,1]."""
-    import OpenImageIO as oiio
+    """Read an image (:func:`animallift.imaging.read_pixels`) → sRGB float32 [H,W,3] in [0,1]."""
+    from animallift.imaging import read_pixels
 
-    buf = oiio.ImageBuf(path)
-    if buf.has_error:
-        raise InputError(f"cannot read background photo {path!r}: {buf.geterror()}")
-    px = np.asarray(buf.get_pixels(oiio.FLOAT), dtype=np.float32)
-    if px.ndim == 2:
-        px = px[..., None]
+    try:
+        px = read_pixels(path, "float")
+    except OSError as exc:
+        raise InputError(f"cannot read background photo {path!r}: {exc}") from None
     if px.shape[2] == 1:
         px = np.repeat(px, 3, axis=2)
     return torch.from_numpy(np.ascontiguousarray(px[..., :3])).clamp(0, 1)
@@ -219,15 +220,7 @@ def blur(img: torch.Tensor, sigma: float) -> torch.Tensor:
     """Separable Gaussian blur of [H,W,C] (reflect padding)."""
     if sigma < 0.3:
         return img
-    rad = int(math.ceil(3 * sigma))
-    x = torch.arange(-rad, rad + 1, dtype=torch.float32)
-    k = torch.exp(-0.5 * (x / sigma) ** 2)
-    k = k / k.sum()
-    c = img.shape[2]
-    t = img.permute(2, 0, 1)[None]
-    t = F.conv2d(F.pad(t, (rad, rad, 0, 0), mode="reflect"), k.view(1, 1, 1, -1).repeat(c, 1, 1, 1), groups=c)
-    t = F.conv2d(F.pad(t, (0, 0, rad, rad), mode="reflect"), k.view(1, 1, -1, 1).repeat(c, 1, 1, 1), groups=c)
-    return t[0].permute(1, 2, 0)
+    return gaussian_blur(img.permute(2, 0, 1), sigma, "reflect").permute(1, 2, 0)
 
 
 def make_background(camera: Camera, res: int, seed: int, cfg: BackgroundConfig = BackgroundConfig(),
