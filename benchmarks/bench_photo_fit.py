@@ -68,6 +68,10 @@ def main() -> None:
     ap.add_argument("--refit", action="store_true",
                     help="also fit the asset's body to the independent mask itself (what the fitter reaches when the "
                          "mask is right; not the bar, which scores the pipeline's own fit)")
+    ap.add_argument("--speed", action="store_true",
+                    help="also refit each body to the project's own mask with the fitter's defaults and with session "
+                         "10's settings (crop 96², one level coarser mesh, 3 key poses, 20 + 100 steps), one thread: "
+                         "CPU seconds and IoU against --masks of each, in the same process")
     ap.add_argument("--report", type=Path, default=Path("benchmarks/out/photo_fit.json"))
     ap.add_argument("--sheet", type=Path, default=Path("benchmarks/out/photo_fit_sheet.png"))
     args = ap.parse_args()
@@ -98,7 +102,7 @@ def main() -> None:
         K, M = np.asarray(fit["K"]), np.asarray(fit["world_to_camera"])
         row = {"photo": d.name, "iou_recorded": fit["iou"], "iou_own_mask": silhouette_iou(pts, faces, K, M, own),
                "fit_seconds": stages.get("photo_fit", {}).get("seconds")}
-        ind = None
+        ind = traced = None
         if args.masks is not None:
             from animallift.fit.refmask import load_reference_mask
 
@@ -106,7 +110,7 @@ def main() -> None:
             if ref is not None:
                 if ref.shape != own.shape:
                     raise SystemExit(f"{d.name}: traced mask {ref.shape} but the photo is {own.shape}")
-                ind = ref
+                ind = traced = ref
                 row["iou_traced"] = silhouette_iou(pts, faces, K, M, ref)
                 if args.refit:
                     c0 = time.process_time()
@@ -120,6 +124,8 @@ def main() -> None:
                 c0 = time.process_time()
                 row["refit_iou_u2netp"] = _refit(u2, args.artifacts, stages, rec)
                 row["refit_cpu_seconds"] = time.process_time() - c0
+        if args.speed:
+            row.update(_speed(own, traced, args.artifacts, stages, rec))
         rows.append(row)
         print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()), flush=True)
         items.append(_item(rgb, pts, faces, K, M, own, ind, row))
@@ -127,7 +133,8 @@ def main() -> None:
         raise SystemExit(f"no asset.json with a photo_fit block under {args.out}")
     summary = {k: float(np.mean([r[k] for r in rows if r.get(k) is not None]))
                for k in ("iou_recorded", "iou_own_mask", "iou_traced", "iou_u2netp", "refit_iou_traced",
-                         "refit_iou_u2netp", "fit_seconds",
+                         "refit_iou_u2netp", "fit_seconds", "now_cpu_seconds", "now_iou_traced",
+                         "s10_cpu_seconds", "s10_iou_traced",
                          "refit_cpu_seconds") if any(k in r for r in rows)}
     from bench_pipeline import gemm_seconds  # benchmarks/ is the script's folder, first on sys.path
 
@@ -148,6 +155,32 @@ def _refit(mask: np.ndarray, artifacts: Path, stages: dict, rec) -> float:
     geo = np.load(artifacts / "geometry" / stages["geometry"]["key"] / "data.npz", allow_pickle=False)
     species = SPECIES[int(np.argmax(rec["species_probs"]))]  # Recognition.species of the stored arrays
     return fit_photo(mask.astype(np.uint8), load_template(), geo["vertices"], geo["joints"], species).iou
+
+
+def _speed(own: np.ndarray, traced, artifacts: Path, stages: dict, rec) -> dict:
+    """CPU seconds of fit_photo on ``own`` with today's defaults ("now") and session 10's settings ("s10"), and,
+    given a traced mask, each fit's IoU against it (the asset's full mesh through K and world_to_camera)."""
+    from dataclasses import replace
+
+    from animallift.canon.template import load_template
+    from animallift.fit.camera import silhouette_iou
+    from animallift.fit.fitter import FitConfig, fit_photo
+    from animallift.fit.overlay import posed_vertices
+    from animallift.recognize.recognition import Recognition
+
+    t = load_template()
+    geo = np.load(artifacts / "geometry" / stages["geometry"]["key"] / "data.npz", allow_pickle=False)
+    species = Recognition.from_arrays(dict(rec)).species
+    s10 = replace(FitConfig(), coarse=1, steps=100, camera_steps=20, poses=("stand", "sit", "lie_sternal"))
+    out = {}
+    for tag, cfg in (("now", FitConfig()), ("s10", s10)):
+        c0 = time.process_time()
+        f = fit_photo(own.astype(np.uint8), t, geo["vertices"], geo["joints"], species, cfg)
+        out[f"{tag}_cpu_seconds"] = time.process_time() - c0
+        if traced is not None:
+            world = posed_vertices(t, geo["vertices"], geo["joints"], f.pose, f.trans)
+            out[f"{tag}_iou_traced"] = silhouette_iou(world, t.faces, f.K, f.world_to_camera, traced)
+    return out
 
 
 def _item(rgb, pts, faces, K, M, own, ind, row):

@@ -3,13 +3,15 @@
 1. Working crop: a square around the mask's box (``margin`` on each side) at ``res`` pixels; the camera is a
    pinhole with ``fov_deg`` across the photo's longer side (a photo carries no focal length we can trust, and
    a silhouette cannot tell focal length from distance), so only its pose is fitted.
-2. Initialisation: key poses of the pose pool (standing, sitting, lying; :mod:`animallift.synth.poses`, feet
-   planted) seen from several azimuths, each framed on the mask box; the ``keep`` best by hard IoU get a
-   camera-only fit, the best of those is refined.
+2. Initialisation: key poses of the pose pool (standing, sitting, lying on the belly and on the side;
+   :mod:`animallift.synth.poses`, feet planted) seen from several azimuths, each framed on the mask box; the
+   ``keep`` best by hard IoU get a camera-only fit, the best of those is refined.
 3. Refinement: Adam on camera rotation and translation and on all 35 joints' axis-angle (the root's global
    orientation included), projected into :data:`animallift.synth.pose_limits.LIMITS` after every step; loss
    1 − soft IoU (:func:`animallift.fit.silhouette.soft_silhouette`) + ``prior`` × the pose's squared distance
-   from its key pose in units of the pose pool's noise.
+   from its key pose in units of the pose pool's noise. The loop runs on the template two subdivision levels
+   coarser (388 of its vertices, on its surface): at 96² it draws nearly the same silhouette, and a step costs a
+   third (the crop's resolution matters for the fit, the mesh's does not: benchmarks/RESULTS.md, "Photo fit").
 4. The posed body is put on the ground (z = 0) and the camera moved with it, so the returned pose + ``trans``
    and ``world_to_camera`` describe the same picture.
 
@@ -19,7 +21,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -32,14 +34,15 @@ class FitConfig:
     res: int = param(96, "side of the working crop around the mask, pixels", ge=16, le=512)
     margin: float = param(0.15, "crop border around the mask box, as a fraction of its longer side", ge=0.0, le=2.0)
     fov_deg: float = param(55.0, "assumed field of view across the photo's longer side, degrees", gt=1.0, lt=170.0)
-    poses: tuple[str, ...] = param(("stand", "sit", "lie_sternal"), "pose-pool key poses tried as initialisation")
+    poses: tuple[str, ...] = param(("stand", "sit", "lie_sternal", "lie_lateral"),
+                                   "pose-pool key poses tried as initialisation")
     azimuths: tuple[float, ...] = param((90.0, -90.0, 45.0, -45.0, 135.0, -135.0, 0.0),
                                         "camera azimuths tried, degrees (90: the animal's left side, head towards "
                                         "image left)", ge=-360.0, le=360.0)
     elevation_deg: float = param(10.0, "camera elevation of the initialisations, degrees", ge=-89.0, le=89.0)
     keep: int = param(2, "initialisations (key pose x azimuth) refined by a camera-only fit", ge=1, le=21)
-    camera_steps: int = param(20, "camera-only steps for each kept initialisation", ge=0, le=2000)
-    steps: int = param(100, "Adam steps on camera + pose", ge=0, le=2000)
+    camera_steps: int = param(10, "camera-only steps for each kept initialisation", ge=0, le=2000)
+    steps: int = param(50, "Adam steps on camera + pose", ge=0, le=2000)
     lr_camera: float = param(0.02, "Adam learning rate of the camera", gt=0.0, le=1.0)
     lr_pose: float = param(0.03, "Adam learning rate of the joints' axis-angle", gt=0.0, le=1.0)
     prior: float = param(0.01, "weight of the pose prior (squared distance from the key pose in pose-pool noise "
@@ -50,6 +53,13 @@ class FitConfig:
                                 "sigma of an outline, these reach a leg that lies 10 pixels off", ge=0.0, le=100.0)
     sigma: tuple[float, float] = param((1.0, 0.5), "soft-edge width in crop pixels, first and last step (coarse "
                                                    "to fine)", gt=0.0, le=32.0)
+    chamfer_pixels: int = param(400, "about this many mask pixels (an evenly spread subset) pulled towards the "
+                                     "projected vertices", ge=1, le=100_000)
+    fine_steps: int = param(0, "of steps, the last ones run on the mesh one level below the template (coarse to "
+                               "fine; 0: all on the coarse mesh)", ge=0, le=2000)
+    coarse: int = param(2, "subdivision levels below the template's of the mesh the fit optimises (its vertices "
+                           "are the template's first ones, on its surface); the recorded IoU is always read on "
+                           "the full mesh", ge=1, le=2)
     seed: int = param(0, "seed of the pose-pool key poses", ge=0, le=2**63 - 1)
     iou_max_side: int = param(512, "the recorded IoU is read on the photo grid shrunk to this longer side", ge=16,
                               le=4096)
@@ -63,6 +73,8 @@ class FitConfig:
                              f"give names of the pose pool: {', '.join(POSES)}")
         if not self.azimuths:
             raise ValueError("azimuths: give at least one camera azimuth, e.g. [90.0]")
+        if self.fine_steps > self.steps:
+            raise ValueError(f"fine_steps: {self.fine_steps} is more than steps ({self.steps}); give at most steps")
 
 
 @dataclass(frozen=True)
@@ -149,16 +161,16 @@ def _frame(points: np.ndarray, R: np.ndarray, Kc: np.ndarray, box: tuple[float, 
     return np.array([tx, ty, tz])
 
 
-@functools.lru_cache(maxsize=2)
-def coarse_mesh(levels: int, n_vertices: int) -> tuple[np.ndarray, np.ndarray]:
-    """(vertex ids int64 [n], triangles int64 [f,3] into those ids' order): the template one subdivision level
-    coarser. Catmull–Clark keeps the coarser level's vertices first, so they are the first n vertices of the
+@functools.lru_cache(maxsize=4)
+def coarse_mesh(levels: int, n_vertices: int, drop: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """(vertex ids int64 [n], triangles int64 [f,3] into those ids' order): the template ``drop`` subdivision
+    levels coarser. Catmull–Clark keeps the coarser level's vertices first, so they are the first n vertices of the
     fine mesh and lie on its surface; a quarter of the triangles draw nearly the same silhouette."""
     from animallift.canon.cage import build_cage
     from animallift.canon.subdivision import subdivide
 
     cage = build_cage()
-    quads = subdivide(cage.quads, len(cage.vertices), max(levels - 1, 0)).quads
+    quads = subdivide(cage.quads, len(cage.vertices), max(levels - drop, 0)).quads
     n = int(quads.max()) + 1
     if n > n_vertices:
         raise ValueError(f"coarse mesh of {n} vertices does not nest in a template of {n_vertices}")
@@ -174,7 +186,7 @@ class _Problem:
         import torch
 
         self.torch = torch
-        ids, tris = coarse_mesh(int(template.config.levels), len(template.vertices))
+        ids, tris = coarse_mesh(int(template.config.levels), len(template.vertices), int(cfg.coarse))
         self.ids = ids
         self.cfg = cfg
         self.v = torch.from_numpy(np.asarray(vertices, np.float32)[ids])
@@ -189,7 +201,7 @@ class _Problem:
         inside = target > 0.5
         self.dt = torch.from_numpy(ndimage.distance_transform_edt(~inside).astype(np.float32))[None, None]
         rows, cols = np.nonzero(inside)
-        step = max(1, len(rows) // 400)  # a fixed, evenly spread subset of the mask's pixels
+        step = max(1, len(rows) // cfg.chamfer_pixels)  # a fixed, evenly spread subset of the mask's pixels
         self.mask_px = torch.from_numpy(np.stack([cols[::step] + 0.5, rows[::step] + 0.5], 1).astype(np.float32))
 
     def chamfer(self, xy):
@@ -270,8 +282,10 @@ class _Adam:
                 p.grad = None
 
 
-def _optimise(prob: _Problem, pose0: np.ndarray, base_R: np.ndarray, t0: np.ndarray, steps: int, with_pose: bool):
-    """Adam steps; returns (pose float32 [35,3], rotation delta [3], translation params [3], hard IoU)."""
+def _optimise(prob: _Problem, pose0: np.ndarray, base_R: np.ndarray, t0: np.ndarray, steps: int, with_pose: bool,
+              prior_pose: np.ndarray | None = None):
+    """Adam steps from ``pose0``, the prior pulling towards ``prior_pose`` (default ``pose0``); returns (pose
+    float32 [35,3], rotation delta [3], translation params [3], hard IoU)."""
     import torch
 
     from animallift.synth.pose_limits import LIMITS, NOISE_STD
@@ -285,8 +299,8 @@ def _optimise(prob: _Problem, pose0: np.ndarray, base_R: np.ndarray, t0: np.ndar
     lo = torch.from_numpy(LIMITS[..., 0].astype(np.float32))
     hi = torch.from_numpy(LIMITS[..., 1].astype(np.float32))
     std = torch.from_numpy(np.maximum(NOISE_STD, 0.05).astype(np.float32))
-    p0 = torch.from_numpy(pose0.astype(np.float32))
-    fixed = None if with_pose else prob.posed(p0).detach()
+    p0 = torch.from_numpy((pose0 if prior_pose is None else prior_pose).astype(np.float32))
+    fixed = None if with_pose else prob.posed(pose).detach()
     for k in range(steps):
         a = k / max(steps - 1, 1)
         sigma = cfg.sigma[0] * (1 - a) + cfg.sigma[1] * a
@@ -352,9 +366,16 @@ def fit_photo(mask: np.ndarray, template, vertices: np.ndarray, joints: np.ndarr
                 best = (score, name, az, pose, axis_angle_to_matrix_np(rot) @ R, tpar)
         _, name, az, pose0, R0, tpar0 = best
         t0 = _translation(torch.from_numpy(tpar0.astype(np.float32))).numpy().astype(np.float64)
-        pose, rot, tpar, _ = _optimise(prob, pose0, R0, t0, cfg.steps, with_pose=True)
+        coarse_steps = cfg.steps - cfg.fine_steps if cfg.coarse > 1 else cfg.steps
+        pose, rot, tpar, _ = _optimise(prob, pose0, R0, t0, coarse_steps, with_pose=True)
         Rc = axis_angle_to_matrix_np(rot) @ R0
         tc = _translation(torch.from_numpy(tpar.astype(np.float32))).numpy().astype(np.float64)
+        if coarse_steps < cfg.steps:  # coarse to fine: the last steps on the mesh one level below the template
+            fine = _Problem(template, vertices, joints, Kc, target, replace(cfg, coarse=1))
+            pose, rot, tpar, _ = _optimise(fine, pose, Rc, tc, cfg.steps - coarse_steps, with_pose=True,
+                                           prior_pose=pose0)
+            Rc = axis_angle_to_matrix_np(rot) @ Rc
+            tc = _translation(torch.from_numpy(tpar.astype(np.float32))).numpy().astype(np.float64)
 
     from animallift.synth.pose_limits import clamp
 

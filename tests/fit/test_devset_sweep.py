@@ -1,6 +1,7 @@
 """The devset sweep (slow): `pipeline run` on the research photos, then every asset's USD `photo` clip,
 skinned by usd-core and projected with asset.json's K / world_to_camera, covers the project's mask as its
-recorded IoU says, with a mean that stays above the level measured when the fit was written (RESULTS.md)."""
+recorded IoU says, with a mean that stays above the level measured when the fit was written (RESULTS.md), and
+covers the hand-traced masks of benchmarks/devset_masks with the bar's mean IoU (issue 23: ≥ 0.70)."""
 import json
 import os
 import subprocess
@@ -26,7 +27,7 @@ def test_devset_photo_clips_reproject_to_their_iou(tmp_path):
     assert r.returncode == 0, r.stderr[-2000:]
     report = tmp_path / "fit.json"
     r = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_photo_fit.py"), str(out), "--artifacts",
-                        str(art), "--report", str(report), "--sheet", str(tmp_path / "sheet.png")], env=env,
+                        str(art), "--masks", str(ROOT / "benchmarks" / "devset_masks"), "--report", str(report), "--sheet", str(tmp_path / "sheet.png")], env=env,
                        capture_output=True, text=True, timeout=1800)
     assert r.returncode == 0, r.stderr[-2000:]
     rows = json.loads(report.read_text())["photos"]
@@ -34,3 +35,4 @@ def test_devset_photo_clips_reproject_to_their_iou(tmp_path):
     for row in rows:
         assert row["iou_own_mask"] == pytest.approx(row["iou_recorded"], abs=0.01), row
     assert np.mean([row["iou_own_mask"] for row in rows]) >= 0.6
+    assert np.mean([row["iou_traced"] for row in rows]) >= 0.70

@@ -42,7 +42,10 @@ def test_fit_recovers_the_rendered_silhouette(scene, fitted):
     mask, _ = scene
     t = load_template()
     assert fitted.image_size == (RES, RES)
-    assert fitted.iou >= 0.8, fitted
+    # 0.81-0.84 with session 10's settings (3 key poses, a mesh one level below the template, 20 + 100 steps);
+    # 0.74 with today's faster defaults (two levels below, 10 + 50 steps: a third of the CPU time, the devset's
+    # traced-mask IoU held, benchmarks/RESULTS.md "Photo fit"); fine_steps=25 brings it back to 0.79
+    assert fitted.iou >= 0.7, fitted
     # the recorded IoU is the hard silhouette of the returned pose + trans through K and world_to_camera
     from animallift.fit.overlay import posed_vertices
 
@@ -99,3 +102,33 @@ def test_fit_is_deterministic_and_handles_an_empty_mask(scene):
     assert a.iou == b.iou
     empty = fit_photo(np.zeros((40, 60), np.uint8), t, t.vertices, t.joints, "cat", quick)
     assert empty.image_size == (60, 40) and empty.iou == 0.0
+
+
+def test_coarse_meshes_nest_in_the_template_and_draw_its_silhouette():
+    """The fit's working meshes (one and two levels below the template) are the template's first vertices and
+    draw nearly the template's silhouette: what lets the loop run on 388 vertices."""
+    from animallift.fit.fitter import coarse_mesh
+    from animallift.fit.silhouette import hard_silhouette, iou
+
+    t = load_template()
+    v = t.vertices
+    xy = (v[:, [0, 2]] - v[:, [0, 2]].min(0)) / np.ptp(v[:, [0, 2]], 0).max() * 80 + 8
+    xy[:, 1] = 96 - xy[:, 1]
+    z = 2.0 - v[:, 1]
+    full = hard_silhouette(xy, z, t.faces, 96, 96)
+    for drop, n in ((1, 1546), (2, 388)):
+        ids, tris = coarse_mesh(int(t.config.levels), len(v), drop)
+        assert len(ids) == n and np.array_equal(ids, np.arange(n)) and tris.max() < n
+        assert iou(hard_silhouette(xy[ids], z[ids], tris, 96, 96), full) >= 0.9
+
+
+def test_coarse_to_fine_steps_run_on_the_finer_mesh(scene):
+    """fine_steps > 0 continues the fit on the mesh one level below the template; still deterministic."""
+    mask, _ = scene
+    t = load_template()
+    quick = FitConfig(res=48, steps=4, fine_steps=2, camera_steps=2, keep=1, poses=("stand",), azimuths=(90.0,))
+    a = fit_photo(mask, t, t.vertices, t.joints, "dog", quick)
+    b = fit_photo(mask, t, t.vertices, t.joints, "dog", quick)
+    c = fit_photo(mask, t, t.vertices, t.joints, "dog", FitConfig(**{**quick.__dict__, "fine_steps": 0}))
+    assert a.pose.tobytes() == b.pose.tobytes() and a.iou == b.iou
+    assert a.pose.tobytes() != c.pose.tobytes()  # the two fine steps did move the pose
