@@ -165,12 +165,12 @@ def _speed(own: np.ndarray, traced, artifacts: Path, stages: dict, rec) -> dict:
     from animallift.canon.template import load_template
     from animallift.fit.camera import silhouette_iou
     from animallift.fit.fitter import FitConfig, fit_photo
+    from animallift.canon.morphology import SPECIES
     from animallift.fit.overlay import posed_vertices
-    from animallift.recognize.recognition import Recognition
 
     t = load_template()
     geo = np.load(artifacts / "geometry" / stages["geometry"]["key"] / "data.npz", allow_pickle=False)
-    species = Recognition.from_arrays(dict(rec)).species
+    species = SPECIES[int(np.argmax(rec["species_probs"]))]  # Recognition.species of the stored arrays
     s10 = replace(FitConfig(), coarse=1, steps=100, camera_steps=20, poses=("stand", "sit", "lie_sternal"))
     out = {}
     for tag, cfg in (("now", FitConfig()), ("s10", s10)):
