@@ -10,13 +10,14 @@ Pictures go to benchmarks/out/annot/ (git-ignored: the photos are research-use o
 from __future__ import annotations
 
 import argparse
+import os
 import json
 from pathlib import Path
 
 import cv2
 import numpy as np
 
-PHOTOS = Path("/work/shared/photos")
+PHOTOS = Path(os.environ.get("ANIMALLIFT_DEVSET", "/work/shared/photos"))  # the devset (research use only)
 MASKS = Path(__file__).parent / "devset_masks"
 OUT = Path(__file__).parent / "out" / "annot"
 
