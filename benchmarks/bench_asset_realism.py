@@ -60,14 +60,20 @@ def expected_species(asset_dir: Path, labels: dict[str, str]) -> tuple[str, str]
 
 def render_ours(asset_dir: Path, views: list[int], res: int, children: int, seed: int = 0) -> list[np.ndarray]:
     """uint8 [res,res,3] renders of the asset by our renderer, one per turntable view index (0..5)."""
+    from animallift.usd.asset_dir import open_asset_dir
+
+    return render_asset(open_asset_dir(asset_dir), views, res, children, seed)
+
+
+def render_asset(a, views: list[int], res: int, children: int, seed: int = 0) -> list[np.ndarray]:
+    """:func:`render_ours` of an opened asset (:class:`~animallift.usd.animal.AnimalAsset`), so the ablation
+    can render a changed copy."""
     from animallift.fur.root_color import root_colors
     from animallift.synth.datagen import DatagenConfig, _render_strands, pixel_footprint
     from animallift.synth.render.camera import turntable_cameras
     from animallift.synth.render.render import render_turntable
     from animallift.synth.render.scene import Strands
-    from animallift.usd.asset_dir import open_asset_dir
 
-    a = open_asset_dir(asset_dir)
     tex = np.asarray(a.texture, dtype=np.float32)
     strands = None
     if a.strands is not None and len(a.strands):
@@ -133,6 +139,56 @@ def write_sheet(path: Path, images: list[tuple[str, np.ndarray]], columns: int) 
         write_png(path, make_sheet(items, columns=columns, tile=images[0][1].shape[0]))
 
 
+def parse_variants(text: str) -> list[str]:
+    """The --ablate list ('all': every variant); InputError naming an unknown one."""
+    from animallift.errors import InputError
+    from asset_ablation import VARIANTS
+
+    names = list(VARIANTS) if text.strip() == "all" else [v.strip() for v in text.split(",") if v.strip()]
+    bad = [v for v in names if v not in VARIANTS]
+    if bad:
+        raise InputError(f"--ablate: unknown variant {bad[0]!r}; use 'all' or some of {','.join(VARIANTS)}")
+    return names
+
+
+def ablation_table(rows: list[dict]) -> dict[str, dict[str, float]]:
+    """{asset: {variant: mean p(true species) over the views}} of the ablation rows."""
+    out: dict[str, dict[str, float]] = {}
+    for r in rows:
+        out.setdefault(r["asset"], {}).setdefault(r["variant"], []).append(r["p_true"])
+    return {k: {v: float(np.mean(p)) for v, p in d.items()} for k, d in out.items()}
+
+
+def run_ablation(dirs: list[Path], labels: dict[str, str], variants: list[str], views: list[int], a) -> int:
+    """--ablate: each asset rendered once per variant (asset_ablation.ablate), scored, tabled (json + sheet)."""
+    from asset_ablation import ablate
+
+    from animallift.canon.template import load_template
+    from animallift.usd.asset_dir import open_asset_dir
+
+    template = load_template()
+    rows, images = [], []
+    for d in dirs:
+        species, source = expected_species(d, labels)
+        asset = open_asset_dir(d)
+        for variant in variants:
+            imgs = render_asset(ablate(asset, variant, template), views, a.res, a.children)
+            for v, img in zip(views, imgs):
+                r = {"asset": d.name, "species": species, "species_from": source, "variant": variant,
+                     "renderer": f"ours_view{v}", **score(img, species)}
+                rows.append(r)
+                images.append((f"{d.name[:12]} {variant} v{v} -> {r['predicted']} {r['p_true']:.2f}", img))
+            print(f"{d.name:45s} {species:5s} {variant:16s} p {np.mean([r['p_true'] for r in rows[-len(views):]]):.3f} "
+                  f"({', '.join(r['predicted'] for r in rows[-len(views):])})", flush=True)
+    table = ablation_table(rows)
+    a.json.parent.mkdir(parents=True, exist_ok=True)
+    a.json.write_text(json.dumps({"out": str(a.out), "views": views, "res": a.res, "children": a.children,
+                                  "variants": variants, "table": table, "rows": rows}, indent=1) + "\n")
+    write_sheet(a.sheet, images, columns=len(views) * min(len(variants), 5))
+    print(f"wrote {a.json} and {a.sheet}")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", type=Path, help="a `pipeline run` output folder (OUT/<stem>/ asset dirs)")
@@ -142,6 +198,9 @@ def main(argv=None) -> int:
     ap.add_argument("--children", type=int, default=40_000, help="child strands in our renders (datagen: 40000)")
     ap.add_argument("--cycles", action="store_true", help="also render each asset with Blender Cycles")
     ap.add_argument("--samples", type=int, default=64, help="Cycles samples per pixel")
+    ap.add_argument("--ablate", default="", help="ablation mode: comma-separated variants of asset_ablation "
+                    "(or 'all'), each asset re-rendered with one factor changed; a table of p(true species)")
+    ap.add_argument("--only", default="", help="comma-separated name prefixes of the asset dirs to render")
     ap.add_argument("--json", type=Path, default=ROOT / "benchmarks/out/asset_realism.json")
     ap.add_argument("--sheet", type=Path, default=ROOT / "benchmarks/out/asset_realism.png")
     a = ap.parse_args(argv)
@@ -159,6 +218,10 @@ def main(argv=None) -> int:
             raise InputError(f"{a.out} holds no asset dirs (animal.usdc + asset.json); pass the -o folder of "
                              f"`pipeline run`")
         labels = read_labels(a.labels)
+        variants = parse_variants(a.ablate)
+        dirs = [d for d in asset_dirs(a.out) if not a.only or d.name.startswith(tuple(a.only.split(",")))]
+        if not dirs:
+            raise InputError(f"no asset dir under {a.out} starts with {a.only!r} (--only)")
         python = None
         if a.cycles:
             from animallift.usd.blend import find_blender_python
@@ -167,8 +230,10 @@ def main(argv=None) -> int:
     except (InputError, OSError, KeyError) as exc:
         print(f"bench_asset_realism: {exc}", file=sys.stderr)
         return 2
+    if variants:
+        return run_ablation(dirs, labels, variants, views, a)
     rows, images = [], []
-    for d in asset_dirs(a.out):
+    for d in dirs:
         species, source = expected_species(d, labels)
         renders = [(f"ours_view{v}", img) for v, img in zip(views, render_ours(d, views, a.res, a.children))]
         if python is not None:

@@ -69,6 +69,15 @@ class PhotoCoatConfig:
     ``min_pixels``. None: keep every pixel."""
     coat_chroma: float = 8.0
     """chroma (C*ab) from which a pixel's hue counts (greys and near-greys of any hue are coat)."""
+    vivid_chroma: float = 20.0
+    """chroma (C*ab) from which a coat pixel's hue must also be >= ``vivid_hue_min``. Issue 22: of the devset's
+    pixels of C >= 20, hue < 40° is 9.0 % of the frisbee lion's (lion_02: the red toy in its mouth, median C 63,
+    hue 31°) and at most 0.9 % of every other photo's (gums, tongues); the reddest real coats (red foxes, the
+    ridgeback, lions) lie at hue 44-75°. The rank transfer gave those red pixels to the darkest coat texels,
+    the mane, which turned salmon."""
+    vivid_hue_min: float = 40.0
+    """the lowest CIELAB hue (degrees) of a pixel of chroma >= ``vivid_chroma`` that is coat (module docstring
+    of ``vivid_chroma``); a red of that chroma is a toy, a collar, a tongue."""
     breed_prior: float = 0.5
     """weight of the picked recipe's a*, b* curves for a photo coat of chroma 0 (module docstring, step 3); 0: the
     photo's colours alone. Devset (issue 23): 0.4–0.6 give the same classes."""
@@ -82,7 +91,7 @@ class PhotoCoatConfig:
 def animal_pixels(rgb: np.ndarray, mask: np.ndarray, config: PhotoCoatConfig | None = None) -> np.ndarray:
     """float64 [M,3] CIELAB of the photo's coat pixels: the coat descriptor's mask interior
     (:func:`animallift.photo.coat_colour.interior_lab`), without pixels of a colour no coat has
-    (``config.coat_hues``) and the 2 % lightest and darkest."""
+    (``config.coat_hues``; vivid reds: ``config.vivid_hue_min``) and the 2 % lightest and darkest."""
     from animallift.photo.coat_colour import interior_lab
 
     config = config or PhotoCoatConfig()
@@ -90,7 +99,9 @@ def animal_pixels(rgb: np.ndarray, mask: np.ndarray, config: PhotoCoatConfig | N
     if config.coat_hues is not None and len(lab):
         lo, hi = config.coat_hues
         hue = np.degrees(np.arctan2(lab[:, 2], lab[:, 1])) % 360.0
-        coat = (np.hypot(lab[:, 1], lab[:, 2]) < config.coat_chroma) | ((hue >= lo) & (hue <= hi))
+        chroma = np.hypot(lab[:, 1], lab[:, 2])
+        coat = (chroma < config.coat_chroma) | ((hue >= lo) & (hue <= hi))
+        coat &= (chroma < config.vivid_chroma) | (hue >= config.vivid_hue_min)
         if coat.sum() >= config.min_pixels:
             lab = lab[coat]
     if len(lab) < 50:

@@ -27,6 +27,25 @@ def test_grass_and_blue_cloth_are_not_coat_but_greys_are():
     assert len(animal_pixels(grey, mask)) == len(animal_pixels(grey, mask, PhotoCoatConfig(coat_hues=None)))
 
 
+def test_a_vivid_red_toy_is_not_coat_but_a_red_fox_and_a_brown_mane_are():
+    """Issue 22: the red frisbee in a lion's mouth (C* ~60, hue ~30°) was read as the darkest coat and painted on
+    the mane (salmon); fur reds lie at hue >= 44°, and a near-grey of that hue stays coat."""
+    rgb, mask = fox_with_grass()
+    yy = np.mgrid[0:120, 0:160][0]
+    rgb[(mask > 0) & (yy > 80)] = lab_to_srgb(np.array([45.0, 55.0, 32.0]))   # a red toy: hue 30°, C 64
+    rgb[(mask > 0) & (yy < 40)] = lab_to_srgb(np.array([35.0, 9.0, 20.0]))    # a brown mane: hue 66°, C 22
+    rgb[(mask > 0) & (yy >= 40) & (yy < 45)] = lab_to_srgb(np.array([40.0, 6.0, 3.0]))   # grey-mauve: C 6.7
+    kept = animal_pixels(rgb, mask)
+    hue = np.degrees(np.arctan2(kept[:, 2], kept[:, 1]))
+    chroma = np.hypot(kept[:, 1], kept[:, 2])
+    assert not ((chroma > 40) & (hue < 40)).any()                          # no toy pixel left
+    assert (np.abs(kept[:, 0] - 35) < 2).sum() > 100 and (np.abs(kept[:, 0] - 52) < 2).sum() > 100
+    assert (chroma < 8).sum() > 20                                         # the near-grey stays coat
+    allowed = animal_pixels(rgb, mask, PhotoCoatConfig(vivid_hue_min=0.0))
+    assert ((np.hypot(allowed[:, 1], allowed[:, 2]) > 40) & (np.degrees(np.arctan2(allowed[:, 2], allowed[:, 1]))
+                                                            < 40)).sum() > 100
+
+
 def test_an_all_green_mask_keeps_its_pixels_rather_than_none():
     rgb, mask = fox_with_grass()
     rgb[:] = lab_to_srgb(np.array([50.0, -35.0, 40.0]))
