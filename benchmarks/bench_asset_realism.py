@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/bench_asset_realism.py OUT [--labels ../shared/photos/COATS.tsv]
         [--views 1] [--res 320] [--children 40000] [--cycles --samples 64] [--json PATH] [--sheet PATH]
+        [--only PREFIX,...] [--ablate all | VARIANT,...]
 
 ``bench_realism`` asks it of our training renders; this asks it of what a user gets. Every asset dir under OUT
 (``pipeline run`` output: animal.usdc + asset.json) is rendered
@@ -16,6 +17,10 @@ and each render is classified like a photo (whole frame + mirror, ImageNet class
 species to name is the photo's true one from ``--labels`` (a TSV with ``filename`` and ``species`` columns, the
 devset's COATS.tsv) where given, else the species the asset was built as (asset.json). So the same assets give
 one number per renderer: how much of the gap is the renderer and how much the asset itself.
+
+``--ablate``: each asset is rendered once per variant of ``asset_ablation.py`` (one factor changed: no fur, a
+uniform or measured lion coat colour, the mane darkened or lengthened, a tail tuft, longer fur) and the JSON
+tables p(true species) per asset and variant: what short of the body makes a render read as its species.
 """
 from __future__ import annotations
 
