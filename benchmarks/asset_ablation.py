@@ -6,7 +6,8 @@ left as it is) so the p(species) it gets, against the unchanged asset's, says ho
 
 * ``base``: the asset unchanged;
 * ``no_fur``: the guide strands dropped (the textured body alone);
-* ``uniform_texture``: every coat texel the texture's median coat colour (no markings, no mane colour);
+* ``uniform_texture``: every coat texel (all but the nose) the texture's median coat colour (no markings,
+  no mane colour);
 * ``lion_colour``: every coat texel :data:`LION_BODY_LAB` (the median of real lions' body pixels);
 * ``mane_dark``: the mane region (``groom_fields.mane_weight``) painted the body's median colour darkened and
   desaturated as real manes are (:data:`MANE_DELTA`), blended by the mane weight;
@@ -39,11 +40,10 @@ VARIANTS = ("base", "no_fur", "uniform_texture", "lion_colour", "mane_dark", "ma
 
 
 def _coat_texels(template, res: int) -> np.ndarray:
-    """bool [res,res]: texels that are coat (charts without nose and eyes, which keep their colour)."""
-    from animallift.canon.parts import PART_ID
+    """bool [res,res]: the texels the photo coat recolours (the charts but the nose leather)."""
+    from animallift.coat.photo_coat import _coat_texels as coat_texels
 
-    parts = template.part_label_map(res)
-    return template.uv_mask(res) & ~np.isin(parts, [PART_ID[p] for p in ("nose", "eye") if p in PART_ID])
+    return coat_texels(template, res)
 
 
 def _vertex_map(template, res: int, values: np.ndarray) -> np.ndarray:
