@@ -29,6 +29,8 @@ def main(argv=None) -> int:
     from animallift.engine.store import Store
     from animallift.imaging import write_png
     from animallift.photo.check import coat_summary, texture_coat
+    from animallift.parts import Geometry
+    from animallift.recognize.recognition import Recognition
     from animallift.stages.texture import PhotoCoatParams, texture
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -58,15 +60,15 @@ def main(argv=None) -> int:
         args.out.mkdir(parents=True, exist_ok=True)
     rows = []
     for run in runs:
-        def artifact(stage):
+        def artifact(stage, cls):
             entry, why = store.check(stage, run["stages"][stage])
             if entry is None:
                 raise SystemExit(f"{run['image']}: no {stage} artifact ({why}); run `pipeline run` first")
-            return store.load(entry)
+            return store.load(entry, cls)   # the stage's typed input (typed stage I/O)
 
         name = Path(run["image"]).name
-        tex = texture(params, image=ImageInput(run["image"], ""), recognize=artifact("recognize"),
-                      geometry=artifact("geometry")).astype(np.float32) / 255.0
+        tex = texture(params, image=ImageInput(run["image"], ""), recognize=artifact("recognize", Recognition),
+                      geometry=artifact("geometry", Geometry)).rgb.astype(np.float32) / 255.0
         row = {"photo": Path(name).stem, **texture_coat(tex, labels[name]["coat"], labels[name]["ambiguous"] == "1")}
         rows.append(row)
         if args.out:
