@@ -13,7 +13,9 @@ maps them onto the template's linear shape space:
 * **anatomy** figures (issue 22: chest depth/girth/width, loin, neck, forearm/shank girth, haunch width, hock, paw,
   hump, tail thickness from ``anatomy.yaml``, measured on cross-sections of the mesh) are matched by the keys that
   lay out mass (ANATOMY_KEYS, plus body length/girth, limb and tail length) in a second stage with the head keys
-  held; the species base and ``build`` give only their starting values.
+  held; the species base and ``build`` give only their starting values;
+* **silhouettes**: a per-species correction fitted to real side-view photos under the figures as a penalty
+  (:mod:`animallift.canon.silhouette_bases`) is added to every breed of the species after the figure fit.
 
 Coefficient units: ``animallift.canon.shape_space.KEY_UNITS``; ``size`` scales the whole animal by 1 + β.
 """
@@ -28,6 +30,7 @@ import numpy as np
 from animallift.canon.breeds import NUMERIC_FIELDS, Breed, Morphology, breeds_of, get_breed, load_breeds
 from animallift.canon.measure import ANATOMY_FIGURES
 from animallift.canon.shape_space import KEY_UNITS, SHAPE_KEY_NAMES
+from animallift.canon.silhouette_bases import correction
 
 SPECIES: tuple[str, ...] = ("dog", "cat", "fox", "wolf", "bear", "lion")
 _K = {n: i for i, n in enumerate(SHAPE_KEY_NAMES)}
@@ -302,6 +305,12 @@ def fit_coeffs(species: str, m: Morphology, coat_length: str = "short", template
     c, r, it2 = _gauss_newton(ev, J.copy(), c, target, max(3, iterations // 4), _HEAD_STAGE)
     c, r, it3 = _gauss_newton(ev, J.copy(), c, target, max(3, iterations // 4), _BODY_STAGE)
     it2 += it1 + it3
+    # the species' silhouette correction (silhouette_bases.yaml): fitted to real photos under these figures as a
+    # penalty, so it is added after their fit, not re-fitted away; the residuals report the corrected body
+    dc = correction(species)
+    if np.any(dc):
+        c = _clip(c + dc)
+        r = ev.features(c)[0] - target
     c[_K["size"]] = m.shoulder_height_m / ev.ratios(c)[1] - 1.0
     a = r[len(RATIOS):].copy()
     a[_HUMP] /= _HUMP_SCALE

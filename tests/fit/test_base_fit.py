@@ -1,0 +1,92 @@
+"""The species-base fit (animallift/fit/base_fit.py) on synthetic photos: bodies rendered with a known shape
+correction; the shared correction fitted from the base recovers it (IoU rises, the keys move the right way), the
+figure penalty holds the measured figures back, and the stored corrections reach every breed of the species."""
+import numpy as np
+import pytest
+
+pytest.importorskip("torch")
+
+from animallift.canon.shape_space import SHAPE_KEY_NAMES  # noqa: E402
+from animallift.canon.template import load_template  # noqa: E402
+from animallift.fit.base_fit import BaseFitConfig, fit_species_base  # noqa: E402
+from animallift.fit.fitter import FitConfig  # noqa: E402
+
+RES = 96
+KEYS = ("chest_depth", "limb_length")
+TRUE = {"chest_depth": 1.2, "limb_length": -0.8}
+
+
+def _fast(figures: float = 0.0, steps: int = 60) -> BaseFitConfig:
+    fit = FitConfig(res=64, poses=("stand",), azimuths=(90.0, -90.0), keep=1, camera_steps=10, steps=30)
+    return BaseFitConfig(keys=KEYS, steps=steps, lr_shape=0.1, figures=figures, ridge=0.0, interior=1.0, fit=fit)
+
+
+@pytest.fixture(scope="module")
+def masks():
+    return render_masks()
+
+
+def render_masks():
+    """Two side views of the template standing with the TRUE correction (the project's renderer)."""
+    from animallift.synth.pose_apply import pose_mesh
+    from animallift.synth.poses import POSES
+    from animallift.synth.render.camera import Camera
+    from animallift.synth.render.render import render
+
+    t = load_template()
+    c = np.zeros(len(SHAPE_KEY_NAMES))
+    for k, v in TRUE.items():
+        c[SHAPE_KEY_NAMES.index(k)] = v
+    v, j = t.shape(c)
+    p = POSES["stand"](np.random.default_rng(3), "dog")
+    posed = pose_mesh(v, t.dense_weights(), j, p.pose, contacts=p.contacts).vertices
+    centre = 0.5 * (posed.min(0) + posed.max(0))
+    tex = np.full((8, 8, 3), 0.6, np.float32)
+    out = []
+    for az in (80.0, -100.0):
+        cam = Camera(azimuth_deg=az, elevation_deg=8.0, distance=2.6, fov_deg=45.0, target=tuple(centre))
+        out.append(render(posed, t.faces, t.uv, t.uv_faces, tex, None, cam, res=RES, ssaa=1).mask_uint8())
+    return out
+
+
+@pytest.fixture(scope="module")
+def fitted(masks):
+    return fit_species_base(masks, load_template(), np.zeros(len(SHAPE_KEY_NAMES)), "dog", _fast())
+
+
+def test_shared_correction_recovers_the_rendered_body(fitted):
+    start, end = (np.mean(x) for x in fitted.joint_iou)
+    assert end > start + 0.02, fitted.joint_iou  # the same views, the corrected body
+    assert len(fitted.after) == len(fitted.before) == 2
+    d = {k: fitted.delta[SHAPE_KEY_NAMES.index(k)] for k in KEYS}
+    assert d["chest_depth"] > 0.3 and d["limb_length"] < -0.2, d  # the right way, a good part of the way
+    assert np.mean(fitted.loss[-5:]) < np.mean(fitted.loss[:5])
+    others = [i for i, k in enumerate(SHAPE_KEY_NAMES) if k not in KEYS]
+    assert not np.any(fitted.delta[others])  # only the named keys move
+
+
+def test_figure_penalty_holds_the_figures(masks, fitted):
+    held = fit_species_base(masks, load_template(), np.zeros(len(SHAPE_KEY_NAMES)), "dog", _fast(figures=50.0, steps=30))
+    free = fitted.figure_change
+    assert sum(abs(v) for v in held.figure_change.values()) < 0.5 * sum(abs(v) for v in free.values())
+
+
+def test_stored_correction_reaches_every_breed(tmp_path, monkeypatch):
+    from animallift.canon import morphology, silhouette_bases
+    from animallift.canon.breeds import BreedTableError, get_breed
+
+    path = tmp_path / "silhouette_bases.yaml"
+    silhouette_bases.write_corrections({"fox": {"chest_depth": 0.5}}, {"fox": ["a.jpg", "b.jpg"]}, path=path)
+    with pytest.raises(BreedTableError, match="not an additive shape key"):
+        silhouette_bases.parse({"version": 1, "species": {"fox": {"delta": {"size": 0.1}}}})
+    b = get_breed("red_fox")
+    base = morphology.fit_coeffs(b.species, b.morphology, b.coat.length).coeffs
+    k = SHAPE_KEY_NAMES.index("chest_depth")
+    shipped = silhouette_bases.correction("fox")[k]
+    monkeypatch.setattr(silhouette_bases, "TABLE_PATH", path)
+    silhouette_bases.corrections.cache_clear()
+    try:
+        moved = morphology.fit_coeffs(b.species, b.morphology, b.coat.length).coeffs
+    finally:
+        silhouette_bases.corrections.cache_clear()
+    assert moved[k] - base[k] == pytest.approx(0.5 - shipped, abs=1e-6)
