@@ -4,6 +4,7 @@ its hard silhouette IoU per photo and per species, and the joint fit of one shap
     .venv/bin/python benchmarks/bench_base_fit.py [--photos DIR ...] [--extra PATH:SPECIES ...]
         [--species dog,bear] [--steps 150] [--write] [--json benchmarks/out/base_fit.json]
         [--sheet benchmarks/out/base_fit_sheet.png]
+    .venv/bin/python benchmarks/bench_base_fit.py --species-sheet docs/model/species_sheet.png
 
 Photos: every DIR's MANIFEST.tsv rows (columns filename, species, view_pose) whose view_pose says "side" and not
 lying or sitting, plus each --extra photo. Masks: the project's own (recognize's salient U²-Net-p mask), cached
@@ -78,6 +79,20 @@ def _tile(rgb, mask, template, coeffs, fit, title, note):
                      notes=(note,))
 
 
+def draw_species_sheet(path: Path) -> None:
+    """Each species' default breed (preset) in side, front and three-quarter view, one scale (docs/model/)."""
+    from animallift.canon.morphology import _DEFAULT, SPECIES, preset
+    from animallift.canon.preview import sheet
+    from animallift.canon.template import load_template
+
+    t = load_template()
+    names = {"dog": "Labrador", "cat": "tabby", "fox": "red fox", "wolf": "timber wolf", "bear": "brown bear",
+             "lion": "lion"}
+    meshes = [(t.shape(preset(s))[0], t.faces) for s in SPECIES]
+    sheet(meshes, [f"{s} ({names.get(s, _DEFAULT[s])})" for s in SPECIES], views=("side", "front", "three_quarter"),
+          path=path, common_scale=False)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--photos", type=Path, nargs="*", default=[ROOT / "benchmarks" / "photos"])
@@ -90,7 +105,13 @@ def main() -> None:
     ap.add_argument("--write", action="store_true", help="store the corrections in canon/silhouette_bases.yaml")
     ap.add_argument("--json", type=Path, default=ROOT / "benchmarks" / "out" / "base_fit.json")
     ap.add_argument("--sheet", type=Path, default=ROOT / "benchmarks" / "out" / "base_fit_sheet.png")
+    ap.add_argument("--species-sheet", type=Path, default=None,
+                    help="only draw the species sheet (each species' default breed, as committed) here")
     args = ap.parse_args()
+    if args.species_sheet is not None:
+        draw_species_sheet(args.species_sheet)
+        print(f"wrote {args.species_sheet}")
+        return
 
     import torch
 
@@ -132,6 +153,7 @@ def main() -> None:
             row = {"photo": p.name, "before": round(fb.iou, 4)}
             if after is not None:
                 row["after"] = round(after[k].iou, 4)
+                row["joint_frozen"], row["joint_free"] = res.joint_iou[0][k], res.joint_iou[1][k]
             rows.append(row)
             print(f"{sp:5s} {p.name:45s} " + " ".join(f"{a}={b:.3f}" for a, b in row.items() if a != "photo"),
                   flush=True)
@@ -148,7 +170,8 @@ def main() -> None:
         print(f"{sp:5s} mean " + " ".join(f"{k}={entry[k]:.3f}" for k in ("before", "after") if k in entry)
               + f"  ({entry['cpu_seconds']} s CPU)", flush=True)
         if res is not None:
-            print(f"      joint fit (same views, crops): {entry['joint_iou'][0]:.3f} -> {entry['joint_iou'][1]:.3f}")
+            print(f"      joint fit from the before fits, same steps: shape frozen {entry['joint_iou'][0]:.3f}, "
+                  f"correction free {entry['joint_iou'][1]:.3f}")
             print("      delta " + " ".join(f"{k}={v:+.2f}" for k, v in entry["delta"].items() if abs(v) >= 0.05))
         report["species"][sp] = entry
         for k, ((p, _), (rgb, m)) in enumerate(zip(mine, loaded)):

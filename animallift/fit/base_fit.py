@@ -68,7 +68,7 @@ class BaseFit:
     loss: tuple[float, ...]
     """joint loss at every step"""
     joint_iou: tuple[tuple[float, ...], tuple[float, ...]] = ((), ())
-    """hard IoU per photo on the working crops at the joint fit's first and last step"""
+    """hard IoU per photo (photo grid) after the joint optimisation with the shape frozen (control) and free"""
 
 
 def photo_mask(rgb: np.ndarray) -> np.ndarray:
@@ -172,61 +172,71 @@ def _crop_camera(fit: PhotoFit, mask: np.ndarray, cfg: FitConfig):
 def fit_species_base(masks, template, c0: np.ndarray, species: str, cfg: BaseFitConfig = BaseFitConfig()
                      ) -> BaseFit:
     """The shared correction of ``c0`` [K] (a species base) to the animal ``masks`` (list of [H,W]); see the
-    module docstring. Returns the before / after per-photo fits (fresh fits of the fitter, the same protocol)."""
-    import torch
-
-    from animallift.canon.lbs import lbs
+    module docstring. Returns the before / after per-photo fits (fresh fits of the fitter, the same protocol),
+    and ``joint_iou``: the hard IoU on each photo's grid after the same joint optimisation (same steps, same
+    start: the before fits) with the shape frozen at the base (the control) and with the correction free."""
     from animallift.canon.shape_space import SHAPE_KEY_NAMES
-    from animallift.fit.fitter import _Adam, _one_thread, _params, _Problem, _translation
-    from animallift.synth.pose_limits import LIMITS, NOISE_STD
 
     fc = cfg.fit
     c0 = np.asarray(c0, np.float64)
     before = fit_views(masks, template, c0, species, fc)
     Jf = figure_jacobian(template, c0, cfg.keys)
     W = feature_weights(species, cfg.estimate_weight)
-    WJ = torch.tensor(W[:, None] * Jf, dtype=torch.float32)
+    _, control, _ = _joint(masks, template, c0, before, cfg, W[:, None] * Jf, free=False)
+    d, fitted, losses = _joint(masks, template, c0, before, cfg, W[:, None] * Jf, free=True)
+    full = np.zeros(len(SHAPE_KEY_NAMES))
+    full[[SHAPE_KEY_NAMES.index(k) for k in cfg.keys]] = d
+    after = fit_views(masks, template, c0 + full, species, fc)
+    change = dict(zip(_features(), (Jf @ d).round(4).tolist()))
+    return BaseFit(delta=full, keys=cfg.keys, before=before, after=after, figure_change=change,
+                   loss=tuple(losses), joint_iou=(control, fitted))
+
+
+def _joint(masks, template, c0: np.ndarray, start: tuple[PhotoFit, ...], cfg: BaseFitConfig, WJ: np.ndarray,
+           free: bool) -> tuple[np.ndarray, tuple[float, ...], list[float]]:
+    """(delta over cfg.keys, hard IoU per photo on its photo grid at the end, loss per step) of the joint Adam
+    fit from the ``start`` fits; ``free=False`` keeps delta at 0 (cameras and poses alone: the control)."""
+    import torch
+
+    from animallift.canon.lbs import axis_angle_to_matrix_np, lbs, lbs_np
+    from animallift.fit.camera import silhouette_iou
+    from animallift.fit.fitter import _Adam, _one_thread, _params, _Problem, _translation
+    from animallift.synth.pose_limits import LIMITS, NOISE_STD
+
+    fc = cfg.fit
     v_c0, j_c0 = template.shape(c0)
+    WJ = torch.tensor(WJ, dtype=torch.float32)
     losses = []
     with _one_thread(), torch.inference_mode(False):
         probs, cams, poses, p0s = [], [], [], []
-        for fit, m in zip(before, masks):
+        for fit, m in zip(start, masks):
             target, Kc, R, t = _crop_camera(fit, m, fc)
             prob = _Problem(template, v_c0, j_c0, Kc, target, fc)
-            probs.append((prob, torch.from_numpy(R.astype(np.float32))))
+            probs.append((prob, R))
             cams.append((torch.zeros(3, requires_grad=True),
                          torch.tensor(_params(t), dtype=torch.float32, requires_grad=True)))
             poses.append(torch.tensor(fit.pose, dtype=torch.float32, requires_grad=True))
             p0s.append(torch.tensor(fit.pose, dtype=torch.float32))
         space = _ShapeSpace(template, c0, cfg.keys, probs[0][0].ids)
-        delta = torch.zeros(len(cfg.keys), requires_grad=True)
-        opt = _Adam([(delta, cfg.lr_shape)] + [(p, cfg.lr_view * fc.lr_camera) for cam in cams for p in cam]
+        delta = torch.zeros(len(cfg.keys), requires_grad=free)
+        opt = _Adam(([(delta, cfg.lr_shape)] if free else [])
+                    + [(p, cfg.lr_view * fc.lr_camera) for cam in cams for p in cam]
                     + [(p, cfg.lr_view * fc.lr_pose) for p in poses])
         lo = torch.from_numpy(LIMITS[..., 0].astype(np.float32))
         hi = torch.from_numpy(LIMITS[..., 1].astype(np.float32))
         std = torch.from_numpy(np.maximum(NOISE_STD, 0.05).astype(np.float32))
         sigma = fc.sigma[1]
-
-        def hard_ious():
-            with torch.no_grad():
-                v, j = space(delta)
-                out = []
-                for (prob, base_R), (rot, tpar), pose in zip(probs, cams, poses):
-                    xy, z = prob.project(lbs(v, prob.w, j, pose), rot, base_R, _translation(tpar))
-                    out.append(round(prob.hard_iou(xy, z), 4))
-                return tuple(out)
-
-        first = hard_ious()
-        for step in range(cfg.steps):
+        for _ in range(cfg.steps):
             v, j = space(delta)
             loss = 0.0
             for (prob, base_R), (rot, tpar), pose, p0 in zip(probs, cams, poses, p0s):
                 pts = lbs(v, prob.w, j, pose)
-                xy, z = prob.project(pts, rot, base_R, _translation(tpar))
+                xy, z = prob.project(pts, rot, torch.from_numpy(base_R.astype(np.float32)), _translation(tpar))
                 loss = loss + 1.0 - _soft_iou(prob, xy, z, sigma, cfg.interior) + fc.chamfer * prob.chamfer(xy) \
                     + fc.prior * (((pose - p0) / std) ** 2).mean()
             loss = loss / len(probs)
-            loss = loss + cfg.figures * ((WJ @ delta) ** 2).mean() + cfg.ridge * (delta ** 2).sum()
+            if free:
+                loss = loss + cfg.figures * ((WJ @ delta) ** 2).mean() + cfg.ridge * (delta ** 2).sum()
             losses.append(float(loss.detach()))
             loss.backward()
             opt.step()
@@ -234,14 +244,22 @@ def fit_species_base(masks, template, c0: np.ndarray, species: str, cfg: BaseFit
                 delta.clamp_(-cfg.bound, cfg.bound)
                 for pose in poses:
                     pose.copy_(torch.maximum(torch.minimum(pose, hi), lo))
-        last = hard_ious()
         d = delta.detach().numpy().astype(np.float64)
-    full = np.zeros(len(SHAPE_KEY_NAMES))
-    full[[SHAPE_KEY_NAMES.index(k) for k in cfg.keys]] = d
-    after = fit_views(masks, template, c0 + full, species, fc)
-    change = dict(zip(_features(), (Jf @ d).round(4).tolist()))
-    return BaseFit(delta=full, keys=cfg.keys, before=before, after=after, figure_change=change,
-                   loss=tuple(losses), joint_iou=(first, last))
+    # the end states on the photo grids: the full mesh of c0 + delta posed, through K and the fitted camera
+    from animallift.canon.shape_space import SHAPE_KEY_NAMES
+
+    full = np.array(c0, np.float64)
+    full[[SHAPE_KEY_NAMES.index(k) for k in cfg.keys]] += d
+    v, j = template.shape(full)
+    weights = template.dense_weights()
+    ious = []
+    for fit, m, (_, base_R), (rot, tpar), pose in zip(start, masks, probs, cams, poses):
+        M = np.eye(4)
+        M[:3, :3] = axis_angle_to_matrix_np(rot.detach().numpy()) @ base_R
+        M[:3, 3] = _translation(tpar.detach()).numpy()
+        posed = lbs_np(v, weights, j, pose.detach().numpy())
+        ious.append(round(silhouette_iou(posed, template.faces, fit.K, M, m, fc.iou_max_side), 4))
+    return d, tuple(ious), losses
 
 
 def _soft_iou(prob, xy, z, sigma: float, interior: float):
