@@ -79,6 +79,21 @@ def _tile(rgb, mask, template, coeffs, fit, title, note):
                      notes=(note,))
 
 
+def _regions(template, c0, res, masks) -> dict:
+    """{"frozen"|"free": {region: (too big, too small)}} means over the photos at the joint fit's end states."""
+    from animallift.canon.lbs import lbs_np
+    from animallift.fit.base_fit import region_disagreement
+
+    out = {}
+    for label, coeffs, views in (("frozen", c0, res.joint_views[0]), ("free", c0 + res.delta, res.joint_views[1])):
+        v, j = template.shape(coeffs)
+        w = template.dense_weights()
+        per = [region_disagreement(template, lbs_np(v, w, j, pose), fit.K, M, m)
+               for (pose, M), fit, m in zip(views, res.before, masks)]
+        out[label] = {k: tuple(round(float(np.mean([p[k][i] for p in per])), 4) for i in (0, 1)) for k in per[0]}
+    return out
+
+
 def draw_species_sheet(path: Path) -> None:
     """Each species' default breed (preset) in side, front and three-quarter view, one scale (docs/model/)."""
     from animallift.canon.morphology import _DEFAULT, SPECIES, preset
@@ -173,6 +188,11 @@ def main() -> None:
             print(f"      joint fit from the before fits, same steps: shape frozen {entry['joint_iou'][0]:.3f}, "
                   f"correction free {entry['joint_iou'][1]:.3f}")
             print("      delta " + " ".join(f"{k}={v:+.2f}" for k, v in entry["delta"].items() if abs(v) >= 0.05))
+        if res is not None:
+            entry["regions"] = _regions(t, c0, res, masks)
+            for label, reg in entry["regions"].items():
+                print(f"      {label:8s} too big / too small (of the mask's area): "
+                      + "  ".join(f"{k} {a:.3f}/{b:.3f}" for k, (a, b) in reg.items()))
         report["species"][sp] = entry
         for k, ((p, _), (rgb, m)) in enumerate(zip(mine, loaded)):
             items.append(_tile(rgb, m, t, c0, before[k], f"{sp} before {p.stem}", f"IoU {before[k].iou:.2f}"))

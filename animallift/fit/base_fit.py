@@ -69,6 +69,8 @@ class BaseFit:
     """joint loss at every step"""
     joint_iou: tuple[tuple[float, ...], tuple[float, ...]] = ((), ())
     """hard IoU per photo (photo grid) after the joint optimisation with the shape frozen (control) and free"""
+    joint_views: tuple[tuple, tuple] = ((), ())
+    """(pose [35,3], world_to_camera [4,4] of the grounded rest-frame body) per photo at those two end states"""
 
 
 def photo_mask(rgb: np.ndarray) -> np.ndarray:
@@ -182,19 +184,20 @@ def fit_species_base(masks, template, c0: np.ndarray, species: str, cfg: BaseFit
     before = fit_views(masks, template, c0, species, fc)
     Jf = figure_jacobian(template, c0, cfg.keys)
     W = feature_weights(species, cfg.estimate_weight)
-    _, control, _ = _joint(masks, template, c0, before, cfg, W[:, None] * Jf, free=False)
-    d, fitted, losses = _joint(masks, template, c0, before, cfg, W[:, None] * Jf, free=True)
+    _, control, control_views, _ = _joint(masks, template, c0, before, cfg, W[:, None] * Jf, free=False)
+    d, fitted, fitted_views, losses = _joint(masks, template, c0, before, cfg, W[:, None] * Jf, free=True)
     full = np.zeros(len(SHAPE_KEY_NAMES))
     full[[SHAPE_KEY_NAMES.index(k) for k in cfg.keys]] = d
     after = fit_views(masks, template, c0 + full, species, fc)
     change = dict(zip(_features(), (Jf @ d).round(4).tolist()))
     return BaseFit(delta=full, keys=cfg.keys, before=before, after=after, figure_change=change,
-                   loss=tuple(losses), joint_iou=(control, fitted))
+                   loss=tuple(losses), joint_iou=(control, fitted), joint_views=(control_views, fitted_views))
 
 
 def _joint(masks, template, c0: np.ndarray, start: tuple[PhotoFit, ...], cfg: BaseFitConfig, WJ: np.ndarray,
-           free: bool) -> tuple[np.ndarray, tuple[float, ...], list[float]]:
-    """(delta over cfg.keys, hard IoU per photo on its photo grid at the end, loss per step) of the joint Adam
+           free: bool) -> tuple[np.ndarray, tuple[float, ...], tuple, list[float]]:
+    """(delta over cfg.keys, hard IoU per photo on its photo grid at the end, (pose, world_to_camera) per photo
+    at the end, loss per step) of the joint Adam
     fit from the ``start`` fits; ``free=False`` keeps delta at 0 (cameras and poses alone: the control)."""
     import torch
 
@@ -252,14 +255,59 @@ def _joint(masks, template, c0: np.ndarray, start: tuple[PhotoFit, ...], cfg: Ba
     full[[SHAPE_KEY_NAMES.index(k) for k in cfg.keys]] += d
     v, j = template.shape(full)
     weights = template.dense_weights()
-    ious = []
+    ious, views = [], []
     for fit, m, (_, base_R), (rot, tpar), pose in zip(start, masks, probs, cams, poses):
         M = np.eye(4)
         M[:3, :3] = axis_angle_to_matrix_np(rot.detach().numpy()) @ base_R
         M[:3, 3] = _translation(tpar.detach()).numpy()
-        posed = lbs_np(v, weights, j, pose.detach().numpy())
+        p = pose.detach().numpy().astype(np.float32)
+        posed = lbs_np(v, weights, j, p)
         ious.append(round(silhouette_iou(posed, template.faces, fit.K, M, m, fc.iou_max_side), 4))
-    return d, tuple(ious), losses
+        views.append((p, M))
+    return d, tuple(ious), tuple(views), losses
+
+
+REGIONS: dict[str, tuple[str, ...]] = {
+    "head": ("face", "muzzle", "nose", "jaw", "ear"), "neck": ("neck", "throat"),
+    "trunk": ("back", "flank", "belly", "chest", "rump"),
+    "forelegs": ("upper_leg_front", "lower_leg_front", "paw_front"),
+    "hindlegs": ("upper_leg_hind", "lower_leg_hind", "paw_hind"), "tail": ("tail", "tail_tip")}
+
+
+def region_disagreement(template, world: np.ndarray, K: np.ndarray, M: np.ndarray, mask: np.ndarray,
+                        max_side: int = 512) -> dict[str, tuple[float, float]]:
+    """{region: (body pixels outside the mask, mask pixels outside the body nearest to the region)}, both as
+    fractions of the mask's area, for the posed ``world`` body [N,3] seen through ``K``/``M`` on the photo grid:
+    where the body is too big (first) and too small (second), by REGIONS of the template's parts."""
+    import torch
+    from scipy import ndimage
+
+    from animallift.fit.camera import iou_grid, mask_on_grid, project
+    from animallift.synth.render.raster import rasterize
+
+    h, w = np.asarray(mask).shape[:2]
+    gw, gh, g = iou_grid(w, h, max_side)
+    target = mask_on_grid(mask, gw, gh)
+    xy, z = project(world, K, M)
+    screen = torch.from_numpy(np.concatenate([xy * g, z[:, None]], axis=1).astype(np.float32))
+    face = rasterize(screen, torch.from_numpy(template.faces), gh, gw).face.numpy()
+    covered = face >= 0
+    part = np.full(face.shape, -1, np.int64)
+    part[covered] = template.face_part[face[covered]]
+    area = max(int(target.sum()), 1)
+    out = {}
+    if covered.any():
+        idx = ndimage.distance_transform_edt(~covered, return_distances=False, return_indices=True)
+        nearest = part[idx[0], idx[1]]
+    else:
+        nearest = part
+    names = template.part_names
+    for region, parts in REGIONS.items():
+        ids = [names.index(p) for p in parts]
+        over = np.isin(part, ids) & ~target
+        under = np.isin(nearest, ids) & target & ~covered
+        out[region] = (round(float(over.sum()) / area, 4), round(float(under.sum()) / area, 4))
+    return out
 
 
 def _soft_iou(prob, xy, z, sigma: float, interior: float):

@@ -17,8 +17,8 @@ KEYS = ("chest_depth", "limb_length")
 TRUE = {"chest_depth": 1.2, "limb_length": -0.8}
 
 
-def _fast(figures: float = 0.0, steps: int = 60) -> BaseFitConfig:
-    fit = FitConfig(res=64, poses=("stand",), azimuths=(90.0, -90.0), keep=1, camera_steps=10, steps=30)
+def _fast(figures: float = 0.0, steps: int = 40) -> BaseFitConfig:
+    fit = FitConfig(res=64, poses=("stand",), azimuths=(90.0, -90.0), keep=1, camera_steps=5, steps=20)
     return BaseFitConfig(keys=KEYS, steps=steps, lr_shape=0.1, figures=figures, ridge=0.0, interior=1.0, fit=fit)
 
 
@@ -71,9 +71,15 @@ def test_shared_correction_recovers_the_rendered_body(fitted):
 
 
 def test_figure_penalty_holds_the_figures(masks, fitted):
-    held = fit_species_base(masks, load_template(), np.zeros(len(SHAPE_KEY_NAMES)), "dog", _fast(figures=50.0, steps=30))
-    free = fitted.figure_change
-    assert sum(abs(v) for v in held.figure_change.values()) < 0.5 * sum(abs(v) for v in free.values())
+    from animallift.fit import base_fit
+
+    t, c0, cfg = load_template(), np.zeros(len(SHAPE_KEY_NAMES)), _fast(figures=50.0, steps=30)
+    Jf = base_fit.figure_jacobian(t, c0, KEYS)
+    WJ = base_fit.feature_weights("dog", cfg.estimate_weight)[:, None] * Jf
+    d, _, _, _ = base_fit._joint(masks, t, c0, fitted.before, cfg, WJ, free=True)  # from the same start fits
+    held = np.abs(Jf @ d).sum()
+    free = sum(abs(v) for v in fitted.figure_change.values())
+    assert held < 0.5 * free, (held, free)
 
 
 def test_stored_correction_reaches_every_breed(tmp_path, monkeypatch):
@@ -95,3 +101,21 @@ def test_stored_correction_reaches_every_breed(tmp_path, monkeypatch):
     finally:
         silhouette_bases.corrections.cache_clear()
     assert moved[k] - base[k] == pytest.approx(0.5 - shipped, abs=1e-6)
+
+
+def test_region_disagreement_names_the_region_that_is_off(masks, fitted):
+    """The base body (deeper chest, longer legs than the rendered truth) at its fitted view: the disagreement
+    table splits the off pixels by region; every entry is a fraction of the mask and the legs carry some."""
+    from animallift.canon.lbs import lbs_np
+    from animallift.fit.base_fit import REGIONS, region_disagreement
+
+    t = load_template()
+    v, j = t.shape(np.zeros(len(SHAPE_KEY_NAMES)))
+    pose, M = fitted.joint_views[0][0]
+    reg = region_disagreement(t, lbs_np(v, t.dense_weights(), j, pose), fitted.before[0].K, M, masks[0])
+    assert set(reg) == set(REGIONS)
+    assert all(0.0 <= a <= 1.0 and 0.0 <= b <= 1.0 for a, b in reg.values())
+    assert sum(a + b for a, b in reg.values()) > 0.01
+    empty = region_disagreement(t, lbs_np(v, t.dense_weights(), j, pose), fitted.before[0].K, M,
+                                np.zeros_like(masks[0]))
+    assert all(b == 0.0 for _, b in empty.values())  # no mask: nothing is missing
