@@ -2,14 +2,15 @@
 its hard silhouette IoU per photo and per species, and the joint fit of one shape correction per species.
 
     .venv/bin/python benchmarks/bench_base_fit.py [--photos DIR ...] [--extra PATH:SPECIES ...]
-        [--species dog,bear] [--steps 150] [--write] [--json benchmarks/out/base_fit.json]
+        [--species dog,bear] [--steps 150] [--uncorrected] [--write] [--json benchmarks/out/base_fit.json]
         [--sheet benchmarks/out/base_fit_sheet.png]
     .venv/bin/python benchmarks/bench_base_fit.py --species-sheet docs/model/species_sheet.png
 
 Photos: every DIR's MANIFEST.tsv rows (columns filename, species, view_pose) whose view_pose says "side" and not
 lying or sitting, plus each --extra photo. Masks: the project's own (recognize's salient U²-Net-p mask), cached
 under benchmarks/out/base_fit/masks/ (uint8 npz) (git-ignored: devset photos are research-use only); look at the sheet.
-"Before" is the species base (preset of the species' default breed, as committed); the joint fit
+"Before" is the species base (preset of the species' default breed, as committed; ``--uncorrected``: without its
+shipped silhouette correction, the base the correction was fitted from); the joint fit
 (animallift/fit/base_fit.py) then finds one correction of the base's body keys for all of a species' photos
 under the figure penalty, and "after" refits every photo to base + correction with the same fitter settings.
 ``--write`` stores the corrections in animallift/canon/silhouette_bases.yaml (which the morphology adds to every
@@ -94,6 +95,22 @@ def _regions(template, c0, res, masks) -> dict:
     return out
 
 
+def species_base(species: str, uncorrected: bool) -> np.ndarray:
+    """The species base [K]: the shipped preset, or (``uncorrected``) its figure fit without the silhouette
+    correction (what the correction was fitted from)."""
+    from animallift.canon import silhouette_bases
+    from animallift.canon.morphology import _DEFAULT, fit_breed, preset
+
+    if not uncorrected:
+        return preset(species)
+    keep = silhouette_bases.corrections
+    silhouette_bases.corrections = lambda: {}
+    try:
+        return fit_breed(_DEFAULT[species])
+    finally:
+        silhouette_bases.corrections = keep
+
+
 def draw_species_sheet(path: Path) -> None:
     """Each species' default breed (preset) in side, front and three-quarter view, one scale (docs/model/)."""
     from animallift.canon.morphology import _DEFAULT, SPECIES, preset
@@ -116,6 +133,8 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=150, help="joint-fit steps")
     ap.add_argument("--fit-steps", type=int, default=None, help="per-photo fitter steps (default: the fitter's)")
     ap.add_argument("--figures", type=float, default=None, help="figure-penalty weight (default: BaseFitConfig's)")
+    ap.add_argument("--uncorrected", action="store_true",
+                    help="start from the species bases without their shipped silhouette correction")
     ap.add_argument("--before-only", action="store_true", help="only the per-photo fits of the base")
     ap.add_argument("--write", action="store_true", help="store the corrections in canon/silhouette_bases.yaml")
     ap.add_argument("--json", type=Path, default=ROOT / "benchmarks" / "out" / "base_fit.json")
@@ -133,7 +152,7 @@ def main() -> None:
     torch.set_num_threads(1)
     from dataclasses import replace
 
-    from animallift.canon.morphology import SPECIES, preset
+    from animallift.canon.morphology import SPECIES
     from animallift.canon.template import load_template
     from animallift.fit.base_fit import BaseFitConfig, fit_species_base, fit_views, with_steps
     from animallift.imaging import write_png
@@ -156,7 +175,7 @@ def main() -> None:
             continue
         loaded = [load_mask(p, cache) for p, _ in mine]
         masks = [m for _, m in loaded]
-        c0 = preset(sp)
+        c0 = species_base(sp, args.uncorrected)
         t0 = time.process_time()
         if args.before_only:
             before, after, res = fit_views(masks, t, c0, sp, cfg.fit), None, None
