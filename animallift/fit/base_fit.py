@@ -148,8 +148,8 @@ class _ShapeSpace:
     def __call__(self, delta):
         import torch
 
-        lift = torch.zeros(3)
-        lift = lift + torch.stack([torch.zeros(()), torch.zeros(()), self.g0 + (delta * self.dg).sum()])
+        zero = torch.zeros(())
+        lift = torch.stack([zero, zero, self.g0 + (delta * self.dg).sum()])  # grounding: soles back to z = 0
         v = self.v0 + torch.einsum("k,knc->nc", delta, self.dv) - lift
         j = self.j0 + torch.einsum("k,kjc->jc", delta, self.dj) - lift
         return v, j
