@@ -14,6 +14,7 @@ import hashlib
 import importlib.util
 import json
 import os
+import sys
 import time
 from pathlib import Path
 from typing import Any, Callable
@@ -92,19 +93,7 @@ class DigestCache:
         return self._writable
 
     def _save(self, record: Path, data: dict) -> None:
-        from animallift.engine.owner import token
-
-        tmp = record.parent / f".{record.name}.{token()}.tmp"
-        try:
-            record.parent.mkdir(parents=True, exist_ok=True)
-            with open(tmp, "x") as fh:
-                fh.write(canonical_json(data))
-            os.replace(tmp, record)
-        except OSError:  # read-only or full: the cache is an optimisation
-            try:
-                tmp.unlink(missing_ok=True)
-            except OSError:
-                pass
+        _save_json(record, data)  # read-only or full: the cache is an optimisation
 
 
 _NO_CACHE = DigestCache(None)
@@ -172,44 +161,131 @@ def _strip_docstrings(tree: ast.AST) -> ast.AST:
     return tree
 
 
+def _raw_imports(tree: ast.AST) -> list[list]:
+    """A module's import statements, anywhere in the file (inside functions too), unresolved: ``["import",
+    names]`` and ``["from", level, module or None, names]`` (JSON, so the code-facts cache can hold them)."""
+    out: list[list] = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out.append(["import", [a.name for a in node.names]])
+        elif isinstance(node, ast.ImportFrom):
+            out.append(["from", node.level, node.module, [a.name for a in node.names]])
+    return out
+
+
+def _resolve_imports(raw: list[list], module: str, is_package: bool) -> list[str]:
+    """Dotted names the statements of :func:`_raw_imports` import (``from a import b`` gives a.b and a;
+    relative imports resolved against ``module``)."""
+    out: list[str] = []
+    package = module if is_package else module.rpartition(".")[0]
+    for entry in raw:
+        if entry[0] == "import":
+            out += entry[1]
+            continue
+        _, level, mod, names = entry
+        if level:
+            base = package.split(".")
+            base = base[:len(base) - (level - 1)] if level > 1 else base
+            prefix = ".".join(base + ([mod] if mod else []))
+        else:
+            prefix = mod or ""
+        out.append(prefix)
+        out += [f"{prefix}.{a}" for a in names if a != "*"]
+    return out
+
+
 def _imports(tree: ast.AST, module: str, is_package: bool) -> list[str]:
     """Dotted names a module imports (``from a import b`` gives a.b and a; relative imports resolved),
     anywhere in the file — inside functions too."""
-    out: list[str] = []
-    package = module if is_package else module.rpartition(".")[0]
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            out += [a.name for a in node.names]
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[:len(base) - (node.level - 1)] if node.level > 1 else base
-                prefix = ".".join(base + ([node.module] if node.module else []))
-            else:
-                prefix = node.module or ""
-            out.append(prefix)
-            out += [f"{prefix}.{a.name}" for a in node.names if a.name != "*"]
-    return out
+    return _resolve_imports(_raw_imports(tree), module, is_package)
+
+
+FACTS_VERSION = 1
+"""Version of :func:`_source_facts`' recipe: bump it when a fact's definition changes (the on-disk code-facts
+cache is keyed on it and on the source bytes)."""
+
+
+def _source_facts(src: bytes) -> dict:
+    """What the code digests need from one .py file's bytes, from ONE parse: ``source`` (sha256 of
+    ``ast.unparse`` of the module without docstrings; the raw bytes' sha256 when it does not parse),
+    ``imports`` (:func:`_raw_imports`) and ``paths`` (:func:`_path_constants`, docstrings not counted)."""
+    try:
+        tree = ast.parse(src)
+    except (SyntaxError, ValueError):
+        return {"source": sha256_bytes(src), "imports": [], "paths": [], "parsed": False}
+    tree = _strip_docstrings(tree)  # imports are statements: stripping docstrings leaves them all
+    return {"source": sha256_bytes(ast.unparse(tree).encode()), "imports": _raw_imports(tree),
+            "paths": sorted(_path_constants(tree)), "parsed": True}
+
+
+def facts_dir() -> Path | None:
+    """Where the code facts of source files are kept across processes and artifacts stores:
+    ``$ANIMALLIFT_CACHE/code-facts`` (default ~/.cache/animallift); ``ANIMALLIFT_CACHE=off``: nowhere."""
+    root = os.environ.get("ANIMALLIFT_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "animallift")
+    return None if root == "off" else Path(root) / "code-facts"
+
+
+def _facts(path: Path) -> dict:
+    """:func:`_source_facts` of a file, memoised per process and on disk (:func:`facts_dir`) by the sha256 of
+    its bytes and FACTS_VERSION: a fresh artifacts store does not parse the sources again, and an edited file
+    has new bytes, so a stale entry cannot be read. An unreadable or unwritable cache only costs the parse."""
+    src = Path(path).read_bytes()
+    key = sha256_bytes(b"code-facts-v%d:" % FACTS_VERSION + src)
+    memo = ("facts", key)
+    if memo in _memo:
+        return _memo[memo]
+    folder = facts_dir()
+    record = folder / key[:2] / f"{key}.json" if folder is not None else None
+    facts = None
+    if record is not None:
+        try:
+            data = json.loads(record.read_text())
+            if isinstance(data, dict) and set(data) == {"source", "imports", "paths", "parsed"}:
+                facts = data
+        except (OSError, ValueError):
+            pass
+    if facts is None:
+        facts = _source_facts(src)
+        if record is not None:
+            _save_json(record, facts)
+    _memo[memo] = facts
+    return facts
+
+
+def _save_json(record: Path, data: dict) -> None:
+    """Atomic write of a cache record (temp file + os.replace); a failure is silent: caches are optional."""
+    from animallift.engine.owner import token
+
+    tmp = record.parent / f".{record.name}.{token()}.tmp"
+    try:
+        record.parent.mkdir(parents=True, exist_ok=True)
+        with open(tmp, "x") as fh:
+            fh.write(canonical_json(data))
+        os.replace(tmp, record)
+    except OSError:
+        try:
+            tmp.unlink(missing_ok=True)
+        except OSError:
+            pass
 
 
 def _normalised_digest(path: Path) -> str:
     """sha256 of ``ast.unparse`` of the module without docstrings (comments and layout vanish too); the raw
     bytes when the file does not parse."""
-    src = path.read_bytes()
-    try:
-        tree = ast.parse(src)
-    except (SyntaxError, ValueError):
-        return sha256_bytes(src)
-    return sha256_bytes(ast.unparse(_strip_docstrings(tree)).encode())
+    return _facts(path)["source"]
 
 
 def _module_file(dotted: str) -> tuple[Path, bool] | None:
-    """(file, is_package) of a module, or None when ``dotted`` is not a module (e.g. a class name)."""
-    try:
-        target = module_source(dotted)
-    except DeclarationError:
-        return None
-    return (target / "__init__.py", True) if target.is_dir() else (target, False)
+    """(file, is_package) of a module, or None when ``dotted`` is not a module (e.g. a class name); memoised
+    per process and import path (every stage's closure visits the same modules)."""
+    memo = ("module", dotted, tuple(sys.path))
+    if memo not in _memo:
+        try:
+            target = module_source(dotted)
+            _memo[memo] = (target / "__init__.py", True) if target.is_dir() else (target, False)
+        except DeclarationError:
+            _memo[memo] = None
+    return _memo[memo]
 
 
 DATA_SUFFIXES = (".yaml", ".yml", ".json", ".npz", ".npy", ".csv", ".tsv", ".txt", ".safetensors", ".png", ".exr",
@@ -240,14 +316,13 @@ def _path_constants(tree: ast.AST) -> set[str]:
 def _data_names(path: Path) -> list[str]:
     """Package data files ``path``'s code names (docstrings do not count): paths relative to its folder
     (``../weights/x.onnx`` for a file in a package above it)."""
-    try:
-        tree = _strip_docstrings(ast.parse(path.read_bytes()))
-    except (SyntaxError, ValueError):
+    facts = _facts(path)
+    if not facts["parsed"]:
         return []
     here = path.parent.resolve()
     bases = [here] + [p for p in here.parents if (p / "__init__.py").is_file()]  # the packages above it
     out = set()
-    for const in _path_constants(tree):
+    for const in facts["paths"]:
         for base in bases:
             target = (base / const).resolve()
             if bases[-1] in target.parents and target.is_file():
@@ -283,7 +358,7 @@ def code_closure(roots: tuple[str, ...], cache: DigestCache | None = None) -> di
         parts = name.split(".")
         todo += [".".join(parts[:i]) for i in range(1, len(parts))]
         imports = (cache or _NO_CACHE).get(path, f"imports-v1:{name}",
-                                           lambda p: _imports(ast.parse(p.read_bytes()), name, is_pkg))
+                                           lambda p: _resolve_imports(_facts(p)["imports"], name, is_pkg))
         todo += [m for m in imports if any(m == f or m.startswith(f + ".") for f in FOLLOW)]
     return found
 

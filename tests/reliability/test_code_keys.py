@@ -76,6 +76,50 @@ def test_unimported_module_does_not_count(fakepkg):
     assert _digest()[0] == d0
 
 
+def test_code_facts_cache_serves_a_fresh_store_and_follows_edits(fakepkg, tmp_path, monkeypatch):
+    """A new artifacts store in a new process does not parse the sources again (the facts are kept by the
+    sha256 of the bytes); an edit parses that file again; ANIMALLIFT_CACHE=off keeps nothing."""
+    from animallift.engine import keys
+    from animallift.engine.keys import DigestCache
+
+    monkeypatch.setenv("ANIMALLIFT_CACHE", str(tmp_path / "cache"))
+    parsed = []
+    real = keys._source_facts
+    monkeypatch.setattr(keys, "_source_facts", lambda src: parsed.append(src) or real(src))
+    d0, files = _digest(cache=DigestCache(tmp_path / "store1"))
+    n = len(parsed)
+    assert n == len({(fakepkg / "__init__.py").read_bytes()} | {p.read_bytes() for p in fakepkg.rglob("*.py")
+                                                                 if p.name != "unused.py"})
+    assert _digest(cache=DigestCache(tmp_path / "store2")) == (d0, files) and len(parsed) == n
+    record = next((tmp_path / "cache" / "code-facts").rglob("*.json"))
+    record.write_text("{not json")  # an unreadable record is parsed again, same digest
+    assert _digest(cache=DigestCache(tmp_path / "store3"))[0] == d0 and len(parsed) == n + 1
+    _touch_later(fakepkg / "b.py", "y = 5\n")
+    assert _digest(cache=DigestCache(tmp_path / "store4"))[0] != d0 and len(parsed) == n + 2
+    monkeypatch.setenv("ANIMALLIFT_CACHE", "off")
+    _digest()
+    assert len(parsed) == 2 * n + 2
+
+
+def test_code_digests_match_the_one_parse_recipe_on_the_real_stages(monkeypatch):
+    """The facts cache changes no key: each file's source digest equals the documented recipe (ast.unparse
+    of the module without docstrings) and its imports equal those of the unstripped tree."""
+    import ast
+
+    from animallift.engine import keys
+    monkeypatch.setenv("ANIMALLIFT_CACHE", "off")
+    keys._memo.clear()
+    closure = keys.code_closure(("animallift.stages.usd_export", "animallift.stages.recognize"))
+    assert len(closure) > 20
+    for name, path in closure.items():
+        src = path.read_bytes()
+        assert keys.source_digest(path) == keys.sha256_bytes(
+            ast.unparse(keys._strip_docstrings(ast.parse(src))).encode()), name
+        is_pkg = path.name == "__init__.py"
+        assert keys._resolve_imports(keys._facts(path)["imports"], name, is_pkg) == \
+            keys._imports(ast.parse(src), name, is_pkg), name
+
+
 def test_real_stages_cover_the_modules_the_issue_named():
     """usd_export used to omit animallift.fur, the model stages animallift.imaging."""
     from animallift.engine.keys import code_digest
