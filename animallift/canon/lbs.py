@@ -126,7 +126,8 @@ def lbs(vertices: "torch.Tensor", weights: "torch.Tensor", joints: "torch.Tensor
         rots = axis_angle_to_matrix(pose)
     else:
         rots = pose
-    batch = torch.broadcast_shapes(rots.shape[:-3], joints.shape[:-2])
+    # numpy's broadcast rule, not torch.broadcast_shapes: that imports torch._refs and sympy (~1 s per process)
+    batch = torch.Size(np.broadcast_shapes(tuple(rots.shape[:-3]), tuple(joints.shape[:-2])))
     rots = rots.expand(batch + rots.shape[-3:])
     joints = joints.expand(batch + joints.shape[-2:])
     rel_j = joints.clone()

@@ -80,6 +80,30 @@ def test_lbs_matches_explicit_chain_and_torch(template):
         assert np.allclose(vt.numpy(), v, atol=1e-5)
 
 
+def test_lbs_broadcasts_batches_without_importing_sympy(template):
+    """A batch of poses over one skeleton poses each like the unbatched call; the batch shape comes from
+    numpy's rule, so a run does not pay torch.broadcast_shapes' import of torch._refs and sympy (~1 s)."""
+    import subprocess
+    import sys
+
+    import torch
+
+    rng = np.random.default_rng(5)
+    W = torch.tensor(template.dense_weights(), dtype=torch.float64)
+    v0 = torch.tensor(template.vertices, dtype=torch.float64)
+    j0 = torch.tensor(template.joints, dtype=torch.float64)
+    poses = torch.tensor(rng.normal(0, 0.3, size=(2, 35, 3)))
+    batched = lbs(v0, W, j0, poses)
+    assert batched.shape == (2,) + tuple(v0.shape)
+    for b in range(2):
+        assert torch.allclose(batched[b], lbs(v0, W, j0, poses[b]), atol=1e-12)
+    code = ("import sys, torch\nfrom animallift.canon.lbs import lbs\n"
+            "lbs(torch.zeros(4, 3), torch.full((4, 35), 1 / 35), torch.zeros(35, 3), torch.zeros(2, 35, 3))\n"
+            "print('sympy' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
 def test_sixty_degree_bends_keep_volume(template):
     W = template.dense_weights()
     tri = template.vertices[template.faces].astype(np.float64)
