@@ -2,7 +2,8 @@
 measured in one invocation, beside fixed GEMM workloads timed in the same run (the scale for a noisy, shared machine).
 
     .venv/bin/python benchmarks/bench_pipeline.py --photos ../shared/photos [--n 8] [--before HEAD] [--whole-tree]
-        [--repeats 1] [--threads N] [--json benchmarks/out/bench_pipeline.json]
+        [--repeats 1] [--threads N] [--workers 2,1] [--fresh-cache] [--no-batch] [--no-warm]
+        [--json benchmarks/out/bench_pipeline.json]
 
 Reported, for each of ``before`` and ``after`` (each a source snapshot run through PYTHONPATH, so edits of the
 working tree during the benchmark cannot change it; ``before`` is the working tree with ISSUE13_FILES taken from
@@ -13,7 +14,13 @@ the --before revision, or with --whole-tree the revision's animallift/, stages/,
   cli_s        wall of `pipeline --help`, `pipeline status`, `pipeline explain IMG` and whether each imported torch;
   cold_s       wall and CPU seconds (user + system of the child process, all its threads) of one fresh
                `pipeline run examples/chelsea_cat.png` process (fresh artifacts dir), per-stage seconds from its --json;
-  batch_s_per_photo  one `pipeline run` process over the first --n photos of --photos (fresh artifacts dir);
+  cold_fresh_cache  (--fresh-cache) the same with a fresh ANIMALLIFT_CACHE: the first run of this code on a machine
+               (the code digests' parse facts are kept there across stores, engine/keys.py);
+  batch        one `pipeline run` process over the first --n photos of --photos (fresh artifacts dir), once per
+               --workers value: wall and CPU seconds per photo;
+  *_outputs_identical  every output file (animal.usdc, asset.json, preview.png, textures) compared by sha256
+               across trees and runs (cold) and across trees and --workers values (batch);
+  load_*       the 1-minute load average at the start and end of each run (a shared machine: wall measures it);
   warm_stages  (after only) each stage recomputed alone (`--only S --force S`) in a process that has already
                run the photo once (imports and models warm): seconds and the cProfile top functions by own time.
 The photos are read in place (research-only data: never copied into the repository).
@@ -129,11 +136,37 @@ THREADS: dict = {"n": None}
 """--threads: OMP_NUM_THREADS of the pipeline processes (None: the machine's default)."""
 
 
-def _env(src: Path) -> dict:
+def _env(src: Path, cache: Path | None = None) -> dict:
     env = dict(os.environ, PYTHONPATH=str(src), PIPELINE_ARTIFACTS=str(src.parent / "art_default"))
     if THREADS["n"]:
         env["OMP_NUM_THREADS"] = str(THREADS["n"])
+    if cache is not None:
+        env["ANIMALLIFT_CACHE"] = str(cache)
     return env
+
+
+def _fresh_cache(work: Path, tag: str) -> Path:
+    """An ANIMALLIFT_CACHE that knows nothing of the code (no code facts) but holds the user's built template
+    (rebuilding it is a one-off of installation, not of a run)."""
+    cache = work / f"cache_{tag}"
+    user = Path(os.environ.get("ANIMALLIFT_CACHE") or Path.home() / ".cache" / "animallift") / "template"
+    if user.is_dir():
+        shutil.copytree(user, cache / "template", dirs_exist_ok=True)
+    else:
+        cache.mkdir(parents=True, exist_ok=True)
+    return cache
+
+
+def _digests(folder: Path) -> dict[str, str]:
+    """relative path -> sha256 of every file under ``folder`` (the outputs a user gets)."""
+    import hashlib
+
+    return {f.relative_to(folder).as_posix(): hashlib.sha256(f.read_bytes()).hexdigest()
+            for f in sorted(folder.rglob("*")) if f.is_file()}
+
+
+def _load() -> float:
+    return round(os.getloadavg()[0], 2)
 
 
 def _children_cpu() -> float:
@@ -141,10 +174,11 @@ def _children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _cli(src: Path, args: list[str], cwd: Path, check: bool = True, importtime: bool = False):
+def _cli(src: Path, args: list[str], cwd: Path, check: bool = True, importtime: bool = False,
+         cache: Path | None = None):
     cmd = [sys.executable] + (["-X", "importtime"] if importtime else []) + ["-m", "animallift.cli", *args]
     t0, c0 = time.perf_counter(), _children_cpu()
-    out = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=_env(src))
+    out = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=_env(src, cache))
     wall = time.perf_counter() - t0
     out.cpu_s = round(_children_cpu() - c0, 2)
     if check and out.returncode != 0:
@@ -169,20 +203,29 @@ def bench_cli(src: Path, work: Path) -> dict:
     return res
 
 
-def bench_cold(src: Path, work: Path, tag: str) -> dict:
-    art = work / f"art_cold_{tag}"
-    wall, out = _cli(src, ["run", str(CAT), "-o", str(work / f"out_{tag}"), "--artifacts", str(art), "--json",
-                           "--pipeline", str(src / "pipeline.yaml")], work)
+def bench_cold(src: Path, work: Path, tag: str, fresh_cache: bool = False) -> dict:
+    """One fresh-store `pipeline run` of the cat; ``fresh_cache``: also a fresh ANIMALLIFT_CACHE (the first
+    run of this code on the machine: no code facts kept)."""
+    art, out_dir = work / f"art_cold_{tag}", work / f"out_{tag}"
+    load = _load()
+    wall, out = _cli(src, ["run", str(CAT), "-o", str(out_dir), "--artifacts", str(art), "--json",
+                           "--pipeline", str(src / "pipeline.yaml")], work,
+                     cache=_fresh_cache(work, tag) if fresh_cache else None)
     shutil.rmtree(art, ignore_errors=True)
     stages = json.loads(out.stdout)["stages"]
-    return {"wall_s": round(wall, 2), "cpu_s": out.cpu_s, "stages_s": {s["name"]: s["seconds"] for s in stages},
-            "computed": sorted(s["name"] for s in stages if s["status"] == "computed")}
+    return {"wall_s": round(wall, 2), "cpu_s": out.cpu_s, "load_before": load, "load_after": _load(),
+            "fresh_cache": fresh_cache, "stages_s": {s["name"]: s["seconds"] for s in stages},
+            "computed": sorted(s["name"] for s in stages if s["status"] == "computed"),
+            "outputs": _digests(out_dir)}
 
 
-def bench_batch(src: Path, work: Path, photos: list[Path], tag: str) -> dict:
-    art = work / f"art_batch_{tag}"
-    wall, out = _cli(src, ["run", *map(str, photos), "-o", str(work / f"outb_{tag}"), "--artifacts", str(art),
-                           "--json", "--pipeline", str(src / "pipeline.yaml")], work, check=False)
+def bench_batch(src: Path, work: Path, photos: list[Path], tag: str, workers: int | None = None) -> dict:
+    """One `pipeline run` process over ``photos`` (fresh store), ``--workers`` as given (None: the default)."""
+    art, out_dir = work / f"art_batch_{tag}", work / f"outb_{tag}"
+    load = _load()
+    wall, out = _cli(src, ["run", *map(str, photos), "-o", str(out_dir), "--artifacts", str(art),
+                           "--json", "--pipeline", str(src / "pipeline.yaml"),
+                           *(["--workers", str(workers)] if workers else [])], work, check=False)
     shutil.rmtree(art, ignore_errors=True)
     try:
         res = json.loads(out.stdout)
@@ -190,9 +233,10 @@ def bench_batch(src: Path, work: Path, photos: list[Path], tag: str) -> dict:
         failed = sum(1 for r in res if any(s.get("status") == "failed" for s in r.get("stages", [])))
     except json.JSONDecodeError:
         failed = None
-    return {"photos": len(photos), "wall_s": round(wall, 2), "s_per_photo": round(wall / len(photos), 2),
-            "cpu_s": out.cpu_s, "cpu_s_per_photo": round(out.cpu_s / len(photos), 2),
-            "rc": out.returncode, "failed_photos": failed}
+    return {"photos": len(photos), "workers": workers, "wall_s": round(wall, 2),
+            "s_per_photo": round(wall / len(photos), 2), "cpu_s": out.cpu_s,
+            "cpu_s_per_photo": round(out.cpu_s / len(photos), 2), "load_before": load, "load_after": _load(),
+            "rc": out.returncode, "failed_photos": failed, "outputs": _digests(out_dir) if out_dir.is_dir() else {}}
 
 
 _WARM = r"""
@@ -239,12 +283,18 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=None, help="OMP_NUM_THREADS of the pipeline processes")
     ap.add_argument("--no-warm", action="store_true", help="skip the warm per-stage profile")
     ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--workers", default="",
+                    help="comma-separated --workers values of the batch runs (e.g. 2,1); empty: the default")
+    ap.add_argument("--no-batch", action="store_true", help="skip the batch runs")
+    ap.add_argument("--fresh-cache", action="store_true",
+                    help="also time each tree's cold run with a fresh ANIMALLIFT_CACHE (no code facts kept)")
     ap.add_argument("--json", type=Path, default=ROOT / "benchmarks" / "out" / "bench_pipeline.json")
     args = ap.parse_args()
     THREADS["n"] = args.threads
+    workers = [int(w) for w in args.workers.split(",") if w.strip()] or [None]
     photos = sorted(p for p in args.photos.resolve().iterdir() if p.suffix.lower() in (".jpg", ".jpeg", ".png"))[:args.n]
     results: dict = {"cpus": os.cpu_count(), "threads": args.threads, "photos": [p.name for p in photos],
-                     "gemm_s": [], "gemm25": []}
+                     "gemm_s": [], "gemm25": [], "load_start": _load()}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         trees = {"after": snapshot(tmp / "after", None)}
@@ -254,14 +304,17 @@ def main() -> None:
             _check_imports_from(src)
         _scales(results)
         for tag, src in trees.items():
-            results[tag] = {"cli": bench_cli(src, tmp), "cold": [], "batch": []}
+            results[tag] = {"cli": bench_cli(src, tmp), "cold": [], "cold_fresh_cache": [], "batch": []}
         for r in range(args.repeats):  # interleaved, so a disturbed stretch of the machine hits both
             for tag, src in trees.items():
                 results[tag]["cold"].append(bench_cold(src, tmp, f"{tag}{r}"))
+                if args.fresh_cache:
+                    results[tag]["cold_fresh_cache"].append(bench_cold(src, tmp, f"{tag}{r}f", fresh_cache=True))
             _scales(results)
-            for tag, src in trees.items():
-                results[tag]["batch"].append(bench_batch(src, tmp, photos, f"{tag}{r}"))
-            _scales(results)
+            for w in ([] if args.no_batch else workers):
+                for tag, src in trees.items():
+                    results[tag]["batch"].append(bench_batch(src, tmp, photos, f"{tag}{r}w{w}", w))
+                _scales(results)
         if not args.no_warm:
             results["after"]["warm_stages"] = bench_warm(trees["after"], tmp)
             _scales(results)
@@ -269,18 +322,31 @@ def main() -> None:
     g25 = statistics.median(x["wall_s"] for x in results["gemm25"])
     g25_cpu = statistics.median(x["cpu_s"] for x in results["gemm25"])
     results["gemm_median_s"], results["gemm25_median"] = g, {"wall_s": g25, "cpu_s": g25_cpu}
+    results["load_end"] = _load()
+    # the outputs a user gets must not depend on the tree (byte-identical before/after) nor on --workers
+    runs = [(tag, c["outputs"]) for tag in trees for c in results[tag]["cold"] + results[tag]["cold_fresh_cache"]]
+    results["cold_outputs_identical"] = all(o == runs[0][1] for _, o in runs)
+    batches = [b["outputs"] for tag in trees for b in results[tag]["batch"]]
+    results["batch_outputs_identical"] = all(o == batches[0] for o in batches) if batches else None
     for tag in trees:
+        for run in results[tag]["cold"] + results[tag]["cold_fresh_cache"] + results[tag]["batch"]:
+            run["outputs"] = len(run["outputs"])  # the digests were compared above; keep the JSON short
         cold = statistics.median(c["wall_s"] for c in results[tag]["cold"])
         cold_cpu = statistics.median(c["cpu_s"] for c in results[tag]["cold"])
-        batch = statistics.median(b["s_per_photo"] for b in results[tag]["batch"])
-        batch_cpu = statistics.median(b["cpu_s_per_photo"] for b in results[tag]["batch"])
         # issue 25's normalisation: seconds scaled to the reference machine, where the GEMM took 1.08 s
         k = GEMM25_REFERENCE_S / g25
-        results[tag]["summary"] = {"cold_wall_s": cold, "cold_cpu_s": cold_cpu, "batch_s_per_photo": batch,
-                                   "batch_cpu_s_per_photo": batch_cpu,
-                                   "cold_over_gemm": round(cold / g, 1), "batch_over_gemm": round(batch / g, 1),
-                                   "cold_wall_at_reference_s": round(cold * k, 2),
-                                   "batch_s_per_photo_at_reference": round(batch * k, 2)}
+        summary = {"cold_wall_s": cold, "cold_cpu_s": cold_cpu, "cold_over_gemm": round(cold / g, 1),
+                   "cold_wall_at_reference_s": round(cold * k, 2)}
+        if results[tag]["cold_fresh_cache"]:
+            summary["cold_fresh_cache_cpu_s"] = statistics.median(c["cpu_s"] for c in results[tag]["cold_fresh_cache"])
+        for w in workers:
+            runs_w = [b for b in results[tag]["batch"] if b["workers"] == w]
+            if runs_w:
+                batch = statistics.median(b["s_per_photo"] for b in runs_w)
+                summary[f"batch_workers_{w or 'default'}"] = {
+                    "s_per_photo": batch, "cpu_s_per_photo": statistics.median(b["cpu_s_per_photo"] for b in runs_w),
+                    "over_gemm": round(batch / g, 1), "s_per_photo_at_reference": round(batch * k, 2)}
+        results[tag]["summary"] = summary
     text = json.dumps(results, indent=1)
     print(text)
     from animallift.atomic import atomic_write_text  # here, not at the top: the timed trees import their own
