@@ -220,9 +220,13 @@ def _source_facts(src: bytes) -> dict:
 
 def facts_dir() -> Path | None:
     """Where the code facts of source files are kept across processes and artifacts stores:
-    ``$ANIMALLIFT_CACHE/code-facts`` (default ~/.cache/animallift); ``ANIMALLIFT_CACHE=off``: nowhere."""
+    ``$ANIMALLIFT_CODE_FACTS`` when set (``off``: nowhere), else ``$ANIMALLIFT_CACHE/code-facts`` (default
+    ~/.cache/animallift, where the template cache is too)."""
+    chosen = os.environ.get("ANIMALLIFT_CODE_FACTS")
+    if chosen:
+        return None if chosen == "off" else Path(chosen)
     root = os.environ.get("ANIMALLIFT_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "animallift")
-    return None if root == "off" else Path(root) / "code-facts"
+    return Path(root) / "code-facts"
 
 
 def _facts(path: Path) -> dict:

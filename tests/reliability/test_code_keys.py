@@ -78,10 +78,11 @@ def test_unimported_module_does_not_count(fakepkg):
 
 def test_code_facts_cache_serves_a_fresh_store_and_follows_edits(fakepkg, tmp_path, monkeypatch):
     """A new artifacts store in a new process does not parse the sources again (the facts are kept by the
-    sha256 of the bytes); an edit parses that file again; ANIMALLIFT_CACHE=off keeps nothing."""
+    sha256 of the bytes); an edit parses that file again; ANIMALLIFT_CODE_FACTS=off keeps nothing."""
     from animallift.engine import keys
     from animallift.engine.keys import DigestCache
 
+    monkeypatch.delenv("ANIMALLIFT_CODE_FACTS", raising=False)
     monkeypatch.setenv("ANIMALLIFT_CACHE", str(tmp_path / "cache"))
     parsed = []
     real = keys._source_facts
@@ -96,7 +97,7 @@ def test_code_facts_cache_serves_a_fresh_store_and_follows_edits(fakepkg, tmp_pa
     assert _digest(cache=DigestCache(tmp_path / "store3"))[0] == d0 and len(parsed) == n + 1
     _touch_later(fakepkg / "b.py", "y = 5\n")
     assert _digest(cache=DigestCache(tmp_path / "store4"))[0] != d0 and len(parsed) == n + 2
-    monkeypatch.setenv("ANIMALLIFT_CACHE", "off")
+    monkeypatch.setenv("ANIMALLIFT_CODE_FACTS", "off")
     _digest()
     assert len(parsed) == 2 * n + 2
 
@@ -107,7 +108,7 @@ def test_code_digests_match_the_one_parse_recipe_on_the_real_stages(monkeypatch)
     import ast
 
     from animallift.engine import keys
-    monkeypatch.setenv("ANIMALLIFT_CACHE", "off")
+    monkeypatch.setenv("ANIMALLIFT_CODE_FACTS", "off")
     keys._memo.clear()
     closure = keys.code_closure(("animallift.stages.usd_export", "animallift.stages.recognize"))
     assert len(closure) > 20
