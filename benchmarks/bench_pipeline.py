@@ -157,12 +157,18 @@ def _fresh_cache(work: Path, tag: str) -> Path:
     return cache
 
 
+RUN_RECORDS = ("report.json", ".animallift-output")
+"""Files of an output folder that record the run (paths, cache keys, seconds; the marker lists report.json's
+digest), not the asset: left out of the byte comparison."""
+
+
 def _digests(folder: Path) -> dict[str, str]:
-    """relative path -> sha256 of every file under ``folder`` (the outputs a user gets)."""
+    """relative path -> sha256 of every asset file under ``folder`` (animal.usdc, asset.json, preview.png,
+    textures; not :data:`RUN_RECORDS`)."""
     import hashlib
 
     return {f.relative_to(folder).as_posix(): hashlib.sha256(f.read_bytes()).hexdigest()
-            for f in sorted(folder.rglob("*")) if f.is_file()}
+            for f in sorted(folder.rglob("*")) if f.is_file() and f.name not in RUN_RECORDS}
 
 
 def _load() -> float:
