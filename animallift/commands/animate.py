@@ -31,6 +31,17 @@ def register(sub) -> None:
     p.set_defaults(func=main)
 
 
+def kept_clips(asset, fps: float) -> list:
+    """The source's clips that animate carries over: the ``photo`` clip (the pose fitted to the photo, issue 23),
+    after the new clips so the first new one stays bound; at the new clips' fps (one asset has one fps, and a
+    one-frame pose does not depend on it)."""
+    import dataclasses
+
+    from animallift.usd.animal import PHOTO_CLIP
+
+    return [dataclasses.replace(c, fps=float(fps)) for c in asset.clips if c.name == PHOTO_CLIP]
+
+
 def main(args) -> int:
     from animallift.anim.clips import CLIP_NAMES, DEFAULT_SECONDS, DESCRIPTIONS, clip_name, in_place, make_clip
 
@@ -58,7 +69,7 @@ def main(args) -> int:
     layer = write_asset_dir(asset, out, source_dir=args.asset, preview=strip,
                             provenance={"command": "animate", "clips": [c.name for c in clips], "fps": args.fps,
                                         "seconds": args.seconds, "seed": args.seed,
-                                        "in_place": bool(args.in_place)}, clips=clips)
+                                        "in_place": bool(args.in_place)}, clips=[*clips, *kept_clips(asset, args.fps)])
     for c in clips:
         print(f"  {c.name:<9} {c.frames:4d} frames at {c.fps:g} fps{' (loop)' if c.loop else ''}")
     print(f"wrote {layer} ({time.perf_counter() - t0:.1f} s)")

@@ -7,7 +7,7 @@ import numpy as np
 from animallift.atomic import atomic_write_json
 
 
-def make_asset_dir(path, *, species="dog", seed=0, fur_seed=0, fur_res=32, strand_points=6):
+def make_asset_dir(path, *, species="dog", seed=0, fur_seed=0, fur_res=32, strand_points=6, clips=()):
     from animallift.canon.morphology import sample
     from animallift.canon.template import load_template
     from animallift.fur.strand_rebuild import rebuild_strands, root_skin_weights
@@ -27,7 +27,7 @@ def make_asset_dir(path, *, species="dog", seed=0, fur_seed=0, fur_res=32, stran
     info = {"species": species, "species_probabilities": {species: 1.0}}
     write_asset(path / "animal.usdc", vertices=s.vertices, faces=t.faces, uv=t.uv, uv_faces=t.uv_faces,
                 joints=s.joints, skin_indices=t.skin_indices, skin_weights=t.skin_weights, texture=tex,
-                strands=strands, root_skin=skin, custom_data=info)
+                strands=strands, root_skin=skin, custom_data=info, clips=clips)
     atomic_write_json(path / "asset.json", info)
     return path
 

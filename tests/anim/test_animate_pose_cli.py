@@ -174,3 +174,27 @@ def test_a_folder_of_the_users_is_never_written_into(tmp_path, asset_dir, cli):
     assert cli("animate", asset_dir, "--clip", "walk", "--seconds", "0.5", "-o", again)[0] == 0
     assert cli("animate", asset_dir, "--clip", "trot", "--seconds", "0.5", "-o", again)[0] == 0
     assert json.loads((again / "provenance.json").read_text())["clips"] == ["trot"]
+
+
+def test_animate_keeps_the_photo_clip(tmp_path, cli):
+    """An asset from `pipeline run` carries the `photo` clip (the pose fitted to the photo, issue 23): animate adds
+    its clips beside it, binds the first new clip, and the photo pose comes back unchanged (at the new fps)."""
+    from animallift.usd.animal import PHOTO_CLIP, photo_clip
+
+    from asset_fixtures import make_asset_dir
+
+    pose = np.zeros((35, 3), np.float32)
+    pose[1, 1], pose[16, 1] = 0.2, -0.4                              # a bent spine and a front leg
+    src = make_asset_dir(tmp_path / "src", clips=(photo_clip(pose, np.array([0.0, 0.0, 0.05])),))
+    assert [c.name for c in read_asset(src / "animal.usdc").clips] == [PHOTO_CLIP]
+    code, _, err = cli("animate", src, "--clip", "walk", "--seconds", "0.5", "--fps", "30", "-o", tmp_path / "a")
+    assert code == 0, err
+    out = read_asset(tmp_path / "a" / "animal.usdc")
+    assert [c.name for c in out.clips] == ["walk", PHOTO_CLIP]        # the bound clip first
+    photo = out.clips[1]
+    assert photo.frames == 1 and photo.fps == 30
+    np.testing.assert_allclose(photo.pose[0], pose, atol=1e-5)
+    np.testing.assert_allclose(photo.trans[0], [0.0, 0.0, 0.05], atol=1e-6)
+    stage = Usd.Stage.Open(str(tmp_path / "a" / "animal.usdc"))
+    assert stage.GetDefaultPrim().GetVariantSets().GetVariantSet("clip").GetVariantSelection() == "walk"
+    assert validate_asset(tmp_path / "a" / "animal.usdc", expect_targets=("Body", "Fur")) == []

@@ -24,7 +24,7 @@ def test_clips_on_real_assets(tmp_path, photo, cli):
     for c in CLIPS:
         argv += ["--clip", c]
     assert cli(*argv, "-o", tmp_path / "anim")[0] == 0
-    rows = check_layer(tmp_path / "anim" / "animal.usdc")
+    rows = [r for r in check_layer(tmp_path / "anim" / "animal.usdc") if r.clip != "photo"]
     for r in rows:
         print(photo.stem, r.row(), "|", "; ".join(r.failures()) or "ok")
     assert [r.clip for r in rows] == [c.replace("-", "_") for c in CLIPS]
