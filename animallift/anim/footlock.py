@@ -133,12 +133,15 @@ def _ease(x: np.ndarray) -> np.ndarray:
 
 
 def lock_feet(rig: Rig, poses: np.ndarray, trans: np.ndarray, planted: np.ndarray, *, loop: bool,
-              cycle_shift: np.ndarray | None = None, clearance: float = 0.0, lift_power: float = 0.5) -> np.ndarray:
+              cycle_shift: np.ndarray | None = None, clearance: float = 0.0, swing: str = "curve",
+              lift_power: float = 0.5) -> np.ndarray:
     """Poses [T,35,3] whose planted paws (``planted`` [T,4]) stay on their contact's anchor, with ``trans``
     [T,3] the root translation per frame. ``cycle_shift`` [3]: how far a loop's root moves in one pass of the
-    clip (frame T = frame 0 + shift), so a contact across the loop's end keeps one anchor. ``clearance``
-    (metres): how high a swinging pad is kept at mid-swing, ``lift_power`` how fast it gets there
-    (:func:`_clear_swing`)."""
+    clip (frame T = frame 0 + shift), so a contact across the loop's end keeps one anchor. Between two contacts
+    the limb follows :func:`_follow_swings` (``swing="curve"``; the pad ``clearance`` metres up at mid-swing), or
+    (``swing="ik"``, the gallop: a stance of 3 frames at 24 fps, where the curve lets the paw skim the ground at
+    lift-off) the eased correction lifted by IK (:func:`_clear_swing`, profile sin(π s)^``lift_power``) and
+    diffused (:func:`_smooth_swing`)."""
     poses = np.asarray(poses, dtype=np.float64)
     t_n = len(poses)
     shift = np.zeros(3) if cycle_shift is None else np.asarray(cycle_shift, np.float64)
@@ -152,12 +155,14 @@ def lock_feet(rig: Rig, poses: np.ndarray, trans: np.ndarray, planted: np.ndarra
         delta = np.zeros((t_n, len(joints), 3))
         known = np.zeros(t_n, bool)
         free_paw, _ = _paw_world(rig, poses, limb)
+        anchors = []
         for run in runs:
             frames = run % t_n
             wraps = (run // t_n)[:, None]
             world = free_paw[frames] + trans[frames] + wraps * shift
             anchor = world[len(run) // 2].copy()
             anchor[2] = pads[k]
+            anchors.append(anchor)
             targets = anchor[None] - trans[frames] - wraps * shift
             solved = solve_limb(rig, poses[frames], limb, targets)
             for _ in range(2):
@@ -169,7 +174,8 @@ def lock_feet(rig: Rig, poses: np.ndarray, trans: np.ndarray, planted: np.ndarra
                 solved = solve_limb(rig, solved, limb, targets - fix)
             delta[frames] = solved[:, joints] - poses[frames][:, joints]
             known[frames] = True
-        # swing: ease the correction from the last planted frame to the next one (cyclically for a loop)
+        # swing: ease the correction from the last planted frame to the next one (cyclically for a loop); the
+        # limb's swing joints are then replaced by _follow_swings' curve
         idx = np.flatnonzero(known)
         for t in np.flatnonzero(~known):
             before, after = idx[idx < t], idx[idx > t]
@@ -185,11 +191,100 @@ def lock_feet(rig: Rig, poses: np.ndarray, trans: np.ndarray, planted: np.ndarra
             w = _ease(np.array((t - prev) / (nxt - prev)))
             delta[t] = (1 - w) * delta[prev % t_n] + w * delta[nxt % t_n]
         out[:, joints] = poses[:, joints] + delta
+        if swing == "curve":
+            out = _follow_swings(rig, out, poses, trans, runs, limb, pads[k], loop, t_n, shift, clearance)
+            continue
         for _ in range(2):   # lift the swing, spread the lift over the swing frames, lift what the spreading lowered
             out = _clear_swing(rig, out, trans, runs, k, limb, pads[k], loop, t_n, clearance, lift_power)
             out = _smooth_swing(out, runs, joints, t_n, loop)
         out = _clear_swing(rig, out, trans, runs, k, limb, pads[k], loop, t_n, clearance, lift_power)
     return clamp(out).astype(np.float64)
+
+
+def hermite(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Cubic Hermite curve [S,...] from value ``q0`` with slope ``v0`` to ``q1`` with slope ``v1`` (slopes per unit
+    of ``s`` ∈ [0,1])."""
+    s = np.asarray(s, np.float64).reshape(-1, *([1] * np.ndim(q0)))
+    h00, h10 = 2 * s ** 3 - 3 * s ** 2 + 1, s ** 3 - 2 * s ** 2 + s
+    h01, h11 = -2 * s ** 3 + 3 * s ** 2, s ** 3 - s ** 2
+    return h00 * q0 + h10 * v0 + h01 * q1 + h11 * v1
+
+
+def pad_bottom(rig: Rig, poses: np.ndarray, limb: tuple) -> np.ndarray:
+    """z [B] of the lowest vertex the paw joint of ``limb`` carries (zero root translation), per pose [B,35,3]."""
+    from animallift.canon.lbs import skinning_transforms_np
+
+    vs = np.flatnonzero(np.argmax(rig.weights, axis=1) == limb[3])
+    if not len(vs):
+        return _paw_world(rig, poses, limb)[0][:, 2]
+    a = skinning_transforms_np(rig.joints, poses)[..., 2, :]                       # [B,35,4] z rows only
+    blended = np.einsum("nj,bjc->bnc", rig.weights[vs].astype(np.float64), a)
+    return (np.einsum("bnc,nc->bn", blended[..., :3], rig.vertices[vs]) + blended[..., 3]).min(axis=1)
+
+
+LIFT_POWER = 1.0
+ENVELOPE_SLOPE = 0.25    # how fast (per frame) the extra swing flexion may grow or shrink, × BEND in radians
+BEND = (0.8, 0.2)        # the extra flexion's share on the middle joint (elbow / stifle) and the lower one (carpus /
+                         # hock): elbow-led, as a flexing carpus first dips the toes (0.5/0.5 turned carpi 52° a frame)
+MAX_SLOPE = 0.25   # rad per frame: the stance's angular speed a swing starts or ends with is capped at this
+
+
+def _follow_swings(rig: Rig, poses: np.ndarray, free: np.ndarray, trans: np.ndarray, runs: list, limb: tuple,
+                   pad: float, loop: bool, t_n: int, shift: np.ndarray, clearance: float) -> np.ndarray:
+    """The swing of ``limb`` between each contact and the next (a loop's last contact leads to its first one a
+    pass later) as a cubic Hermite curve in joint angles from the lift-off pose to the touch-down pose, with the
+    slopes the stance has there (capped at :data:`MAX_SLOPE`): the angles are C¹ across lift-off and touch-down
+    (the paw leaves and lands moving with the ground, no joint changes speed in one frame), plus the free gait's
+    swing flexion of the two lower joints. The pad is then kept ``clearance`` × sin(π s) above the ground by
+    extra flexion of those joints (:data:`BEND`), the least per frame that clears, under a rate-limited envelope
+    (:data:`ENVELOPE_SLOPE`). Joint-space curves instead of per-frame IK toward a world path: IK from a nearly
+    straight leg at lift-off picked the hyper-extended branch (elbow 0.04 → 0.30, then a 49° jump)."""
+    out = poses.copy()
+    joints = list(limb)
+    pairs = list(zip(runs[:-1], runs[1:]))
+    if loop:
+        pairs.append((runs[-1], runs[0] + t_n))
+    front = limb[0] in (LIMBS[0][0], LIMBS[1][0])
+    bend = np.array([-BEND[0], BEND[1]]) if front else np.array([BEND[0], -BEND[1]])   # (middle, lower) flexion
+    for run_a, run_b in pairs:
+        a, b = int(run_a[-1]), int(run_b[0])
+        swing = np.arange(a + 1, b)                                          # unwrapped frame indices
+        if not len(swing):
+            continue
+        n = float(b - a)
+        s = (swing - a) / n
+        qa, qb = out[a % t_n, joints], out[b % t_n, joints]
+        va = (qa - out[(a - 1) % t_n, joints]) if len(run_a) > 1 else np.zeros_like(qa)
+        vb = (out[(b + 1) % t_n, joints] - qb) if len(run_b) > 1 else np.zeros_like(qb)
+        va, vb = np.clip(va, -MAX_SLOPE, MAX_SLOPE) * n, np.clip(vb, -MAX_SLOPE, MAX_SLOPE) * n
+        curve = hermite(qa, va, qb, vb, s)                                   # [S,4,3]
+        fa, fb = free[a % t_n, joints], free[b % t_n, joints]
+        lift = free[swing % t_n][:, joints] - (fa[None] + (fb - fa)[None] * s[:, None, None])
+        curve[:, 1:3, 1] += lift[:, 1:3, 1]
+        frames = swing % t_n
+        out[frames[:, None], np.array(joints)[None]] = curve
+        if clearance <= 0:
+            continue
+        need = clearance * np.sin(np.pi * s) ** LIFT_POWER - trans[frames, 2]              # pad bottom, root-relative
+        amount = np.zeros(len(swing))
+        # the least extra flexion per frame that clears: the first of a grid (a flexing carpus first dips the toes,
+        # so the pad's height is not monotonic in it)
+        grid = np.linspace(0.0, 2.0, 41)
+        trial = np.repeat(out[frames][:, None], len(grid), axis=1)                # [S,G,35,3]
+        trial[:, :, limb[1], 1] += bend[0] * grid[None]
+        trial[:, :, limb[2], 1] += bend[1] * grid[None]
+        trial = clamp(trial.reshape(-1, *out.shape[1:])).astype(np.float64)
+        clear = pad_bottom(rig, trial, limb).reshape(len(frames), len(grid)) >= need[:, None]
+        amount = np.where(clear.any(axis=1), grid[np.argmax(clear, axis=1)], grid[-1])
+        if amount.any():
+            # the least flexion profile over every frame's need whose change per frame is at most ENVELOPE_SLOPE
+            # (a tent around each need, from 0 at lift-off and touch-down): smooth, and no taller than needed
+            pos = np.arange(1, len(swing) + 1, dtype=np.float64)
+            env = np.max(amount[None] - ENVELOPE_SLOPE * np.abs(pos[:, None] - pos[None]), axis=1)
+            env = np.maximum(env, 0.0)
+            out[frames, limb[1], 1] += bend[0] * env
+            out[frames, limb[2], 1] += bend[1] * env
+    return out
 
 
 def _smooth_swing(poses: np.ndarray, runs: list, joints: list, t_n: int, loop: bool, passes: int = 6) -> np.ndarray:

@@ -42,12 +42,17 @@ class Gait:
     sway: float                                  # spine yaw amplitude, once per cycle
     bob: float                                   # peak suspension height, fraction of the rest root height
     spine_flex: float = 0.0                      # gallop: spine pitch amplitude (flexed ↔ extended)
+    swing: str = "curve"                         # how the foot lock builds the swing (animallift.anim.footlock)
+    max_turn: float = 0.3                        # rad per frame: cap on the free swing flexion's peak rate
 
 
 GAITS: dict[str, Gait] = {
     "walk": Gait((0.25, 0.75, 0.0, 0.5), 0.74, 0.30, (0.5, 1.0), (0.5, 0.6), 1.0, 0.05, 0.03, 0.0),
     "trot": Gait((0.5, 0.0, 0.0, 0.5), 0.45, 0.45, (0.8, 1.4), (0.8, 0.9), 0.6, 0.03, 0.02, 0.02),
-    "gallop": Gait((0.6, 0.5, 0.0, 0.1), 0.30, 0.60, (1.1, 1.6), (1.0, 1.1), 0.42, 0.08, 0.01, 0.05, 0.12),
+    # the gallop's stance is 3 frames at 24 fps: the joint-space swing lets its paws skim the ground at lift-off
+    # (lion: 743 mm drift), so it keeps the IK-lifted swing and the wider flexion cap it was tuned with
+    "gallop": Gait((0.6, 0.5, 0.0, 0.1), 0.30, 0.60, (1.1, 1.6), (1.0, 1.1), 0.42, 0.08, 0.01, 0.05, 0.12,
+                   swing="ik", max_turn=0.6),
 }
 
 
@@ -132,9 +137,6 @@ def gait_pose(g: Gait, phase: float, style: SpeciesStyle, base: np.ndarray
 
 REFERENCE_LEG = 0.43        # m: shoulder/hip height of the canonical template, the body GAITS' periods are for
 SWING_CLEARANCE = 0.08      # × leg length: how high a swinging pad is kept at mid-swing
-SWING_LIFT_POWER = 0.5      # clearance profile sin(π s)^power: < 1 lifts the paw off quickly (1.0 lowers joint turns
-                            # but lets the paw skim the ground early in the swing: lion trot drift 78 mm)
-MAX_TURN_PER_FRAME = 0.6    # rad (34°): the swing flexion is capped so no joint turns more in one frame
 
 
 def leg_length(rig: Rig) -> float:
@@ -150,10 +152,11 @@ def gait_period(name: str, rig: Rig) -> float:
 
 def _flex_scale(g: Gait, frames_per_cycle: float) -> float:
     """≤ 1: shrink the swing flexion when a cycle has so few frames that its peak rate (π·flex per swing)
-    would turn a joint more than MAX_TURN_PER_FRAME between frames."""
+    would turn a joint more than ``g.max_turn`` between frames (0.3 rad for the joint-space swings: the clearance
+    flexion and the swing curve come on top, and 0.6 turned cat elbows 46-50° a frame)."""
     swing_frames = (1.0 - g.duty) * frames_per_cycle
     peak = np.pi * max(max(g.flex_front), max(g.flex_hind)) / max(swing_frames, 1e-6)
-    return float(min(1.0, MAX_TURN_PER_FRAME / peak))
+    return float(min(1.0, g.max_turn / peak))
 
 
 def gait_cycle(name: str, rig: Rig, *, cycles: int, frames: int, species: str = "dog",
@@ -163,7 +166,7 @@ def gait_cycle(name: str, rig: Rig, *, cycles: int, frames: int, species: str = 
     Frame T would repeat frame 0 (a loop). Root motion: +X at the mean speed planted paws sweep back, the height
     that puts the highest planted pad on the ground (interpolated across suspension) plus the suspension bob. Planted paws are then locked on their contact's anchor by limb IK (:mod:`animallift.anim.footlock`),
     and a frame whose lowest vertex would still go below the ground is lifted onto it. The swing flexion is
-    capped (:data:`MAX_TURN_PER_FRAME`) when a cycle has few frames.
+    capped (``Gait.max_turn``) when a cycle has few frames.
     """
     from dataclasses import replace
 
@@ -200,7 +203,8 @@ def gait_cycle(name: str, rig: Rig, *, cycles: int, frames: int, species: str = 
     x = speed * np.arange(frames)
     trans = np.stack([x, np.zeros(frames), z], axis=1)
     poses = lock_feet(rig, poses, trans, planted, loop=True, cycle_shift=np.array([speed * frames, 0.0, 0.0]),
-                      clearance=SWING_CLEARANCE * leg_length(rig), lift_power=SWING_LIFT_POWER)
+                      clearance=SWING_CLEARANCE * leg_length(rig),
+                      swing=g.swing)
     low = np.array([lowest_point(rig, p) for p in poses]) + trans[:, 2]
     trans[:, 2] -= np.minimum(low, 0.0)                                 # nothing goes through the ground
     return poses.astype(np.float32), trans.astype(np.float32)

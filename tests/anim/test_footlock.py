@@ -3,7 +3,7 @@ following the leg length."""
 import numpy as np
 import pytest
 
-from animallift.anim.footlock import LIMBS, _paw_world, contact_runs, pad_heights, solve_limb
+from animallift.anim.footlock import LIMBS, _paw_world, contact_runs, hermite, pad_bottom, pad_heights, solve_limb
 from animallift.anim.gaits import REFERENCE_LEG, gait_period, leg_length
 from animallift.anim.rig import Rig
 
@@ -66,12 +66,7 @@ def _clip_on_ground_and_still(rig, name):
 
 @pytest.mark.parametrize("species,breed", [
     ("dog", "dachshund"),
-    pytest.param("dog", "great_dane", marks=pytest.mark.xfail(
-        reason="since the anatomy fit (hock key, deeper chests): great dane (seed 1) trot, a planted paw drifts "
-               "153 mm (the IK loses its anchor); issue 24 open item", strict=True)),
-    pytest.param("cat", None, marks=pytest.mark.xfail(
-        reason="since the anatomy fit: cat base (seed 1) trot, a planted paw drifts 73 mm (the devset cat asset "
-               "passes the bar sweep); issue 24 open item", strict=True)),
+    ("dog", "great_dane"), ("cat", None),   # were strict xfails (trot drift 153 / 73 mm) before the joint-space swing
     ("fox", None), ("wolf", None), ("lion", None), ("bear", None)])
 def test_gaits_stay_on_the_ground_on_extreme_bodies(species, breed):
     from animallift.canon.morphology import sample
@@ -84,3 +79,43 @@ def test_gaits_stay_on_the_ground_on_extreme_bodies(species, breed):
         low, slide = _clip_on_ground_and_still(body, name)
         assert low >= -0.005, (species, breed, name, low)                  # nothing through the ground
         assert slide <= 0.015, (species, breed, name, slide)               # planted paws stay put
+
+
+def test_hermite_meets_its_ends_and_slopes():
+    q0, v0, q1, v1 = np.array([0.2, -1.0]), np.array([0.5, 0.0]), np.array([1.0, 0.3]), np.array([-0.4, 2.0])
+    s = np.array([0.0, 1e-6, 1.0 - 1e-6, 1.0])
+    c = hermite(q0, v0, q1, v1, s)
+    np.testing.assert_allclose(c[0], q0)
+    np.testing.assert_allclose(c[-1], q1)
+    np.testing.assert_allclose((c[1] - c[0]) / 1e-6, v0, atol=1e-4)
+    np.testing.assert_allclose((c[-1] - c[-2]) / 1e-6, v1, atol=1e-4)
+
+
+def test_pad_bottom_is_the_lowest_paw_vertex(rig):
+    from animallift.canon.lbs import lbs_np
+
+    pose = np.zeros((1, 35, 3))
+    pose[0, LIMBS[0][2], 1] = 0.8                                          # flex the left carpus
+    for limb in LIMBS:
+        vs = np.argmax(rig.weights, axis=1) == limb[3]
+        posed = lbs_np(rig.vertices, rig.weights, rig.joints, pose[0], np.zeros(3))
+        assert pad_bottom(rig, pose, limb)[0] == pytest.approx(posed[vs, 2].min(), abs=1e-9)
+
+
+def _max_turn(clip):
+    from animallift.anim.clip_checks import quat_turns
+    from scipy.spatial.transform import Rotation
+
+    q = Rotation.from_rotvec(clip.pose.reshape(-1, 3).astype(np.float64)).as_quat().reshape(clip.frames, 35, 4)
+    return float(quat_turns(q, loop=clip.loop)[0].max())
+
+
+@pytest.mark.parametrize("name", ["walk", "trot"])
+def test_walk_and_trot_turn_no_joint_over_40_degrees_a_frame(rig, name):
+    """issue 24's bar (no joint turns more than 40° between frames) on the template body: the swing is a
+    joint-space curve, C¹ with the stance (was 51° walk, 45° trot: elbows at lift-off)."""
+    from animallift.anim.clips import make_clip
+
+    for seconds in (None, 0.5):
+        c = make_clip(name, rig, seconds=seconds)
+        assert _max_turn(c) <= 40.0, (name, seconds, _max_turn(c))
