@@ -134,14 +134,15 @@ def _ease(x: np.ndarray) -> np.ndarray:
 
 def lock_feet(rig: Rig, poses: np.ndarray, trans: np.ndarray, planted: np.ndarray, *, loop: bool,
               cycle_shift: np.ndarray | None = None, clearance: float = 0.0, swing: str = "curve",
-              lift_power: float = 0.5) -> np.ndarray:
+              lift_power: float = 0.5, continuous: bool = False) -> np.ndarray:
     """Poses [T,35,3] whose planted paws (``planted`` [T,4]) stay on their contact's anchor, with ``trans``
     [T,3] the root translation per frame. ``cycle_shift`` [3]: how far a loop's root moves in one pass of the
     clip (frame T = frame 0 + shift), so a contact across the loop's end keeps one anchor. Between two contacts
     the limb follows :func:`_follow_swings` (``swing="curve"``; the pad ``clearance`` metres up at mid-swing), or
     (``swing="ik"``, the gallop: a stance of 3 frames at 24 fps, where the curve lets the paw skim the ground at
     lift-off) the eased correction lifted by IK (:func:`_clear_swing`, profile sin(π s)^``lift_power``) and
-    diffused (:func:`_smooth_swing`)."""
+    diffused (:func:`_smooth_swing`). ``continuous``: solve a contact's frames in order, each seeded with the
+    frame before (:func:`_solve_in_order`; a sit or lie folds the legs far from the blended pose)."""
     poses = np.asarray(poses, dtype=np.float64)
     t_n = len(poses)
     shift = np.zeros(3) if cycle_shift is None else np.asarray(cycle_shift, np.float64)
@@ -164,14 +165,17 @@ def lock_feet(rig: Rig, poses: np.ndarray, trans: np.ndarray, planted: np.ndarra
             anchor[2] = pads[k]
             anchors.append(anchor)
             targets = anchor[None] - trans[frames] - wraps * shift
-            solved = solve_limb(rig, poses[frames], limb, targets)
+            flat = not (continuous and k >= 2)
+            solved = (_solve_in_order(rig, poses[frames], limb, targets, flat) if continuous
+                      else solve_limb(rig, poses[frames], limb, targets))
             for _ in range(2):
                 # the contact patch (the paw's lowest vertices) rolls a little around the paw joint as the leg
                 # turns over it: hold the patch, not the joint, on the anchor
                 patch = contact_patch(rig, solved, limb)                      # [B,2] patch − joint, x/y
                 fix = np.zeros_like(targets)
                 fix[:, :2] = patch - patch[len(run) // 2]
-                solved = solve_limb(rig, solved, limb, targets - fix)
+                solved = (_solve_in_order(rig, solved, limb, targets - fix, flat) if continuous
+                          else solve_limb(rig, solved, limb, targets - fix))
             delta[frames] = solved[:, joints] - poses[frames][:, joints]
             known[frames] = True
         # swing: ease the correction from the last planted frame to the next one (cyclically for a loop); the
@@ -199,6 +203,30 @@ def lock_feet(rig: Rig, poses: np.ndarray, trans: np.ndarray, planted: np.ndarra
             out = _smooth_swing(out, runs, joints, t_n, loop)
         out = _clear_swing(rig, out, trans, runs, k, limb, pads[k], loop, t_n, clearance, lift_power)
     return clamp(out).astype(np.float64)
+
+
+def _solve_in_order(rig: Rig, poses: np.ndarray, limb: tuple, targets: np.ndarray, flat: bool = True) -> np.ndarray:
+    """:func:`solve_limb` one frame at a time: frame i starts from frame i−1's solved IK angles plus the change
+    of the given poses between the two, so the leg stays on one IK branch (solved from each blended pose alone,
+    a lion's stifle flipped 160° between two frames of a sit)."""
+    out = np.array(poses, dtype=np.float64)
+    dofs = [(limb[0], 0), (limb[0], 1), (limb[1], 1)]
+    for i in range(len(out)):
+        seed = out[i].copy()
+        if i:
+            for j, ax in dofs:
+                seed[j, ax] = out[i - 1, j, ax] + poses[i, j, ax] - poses[i - 1, j, ax]
+        solved = solve_limb(rig, seed[None], limb, targets[i:i + 1], flat=flat)[0]
+        if i:
+            # an out-of-reach target drives a joint to its limit in one frame (a cat's stifle 1.5 → 2.5 rad):
+            # the IK angles move at most MAX_IK_STEP from the seed, and the paw catches up over the next frames
+            for j, ax in dofs:
+                solved[j, ax] = np.clip(solved[j, ax], seed[j, ax] - MAX_IK_STEP, seed[j, ax] + MAX_IK_STEP)
+        out[i] = solved
+    return out
+
+
+MAX_IK_STEP = 0.45   # rad per frame (26°)
 
 
 def hermite(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray, s: np.ndarray) -> np.ndarray:

@@ -69,6 +69,9 @@ def idle(rig: Rig, *, frames: int, fps: float, species: str, rng: np.random.Gene
     return poses.astype(np.float32), _grounded(rig, poses).astype(np.float32)
 
 
+GROUNDING_PASSES = 3
+
+
 def settle(rig: Rig, key: str, *, frames: int, fps: float, species: str, rng: np.random.Generator,
            transition_seconds: float = 1.6) -> tuple[np.ndarray, np.ndarray]:
     """Stand, then go down into pose-pool key pose ``key`` ("sit" or "lie_sternal") over
@@ -84,13 +87,16 @@ def settle(rig: Rig, key: str, *, frames: int, fps: float, species: str, rng: np
     poses = blend_poses(start, target, w)
     t = np.arange(frames, dtype=np.float64)
     poses = clamp(_breathe(poses, t, 3.0 * fps) * 1.0)
+    # every paw stays on one spot (stepping the paws during a transition turned joints > 40° a frame on small
+    # bodies; sliding them drifted 160-256 mm on the lion): the limbs fold over their locked paws by IK. The lock
+    # and the grounding (the lowest point on z = 0: the rump once sitting) are alternated, so the paws end on the
+    # ground of the final height, not a frame's earlier one.
+    planted = np.ones((frames, 4), bool)
     trans = _grounded(rig, poses)
-    # a sit keeps the front paws on one spot (stepping the paws during a transition turned joints > 40° a frame
-    # on small bodies, so the other paws follow the blended pose)
-    planted = np.zeros((frames, 4), bool)
-    if key == "sit":
-        planted[:, :2] = True                                           # a sitting animal keeps its front paws put
-    poses = lock_feet(rig, poses, trans, planted, loop=False)
-    low = np.array([lowest_point(rig, p) for p in poses]) + trans[:, 2]
-    trans[:, 2] -= low                                                  # re-ground: the lowest point on z = 0
+    locked = poses
+    for _ in range(GROUNDING_PASSES):
+        locked = lock_feet(rig, poses, trans, planted, loop=False, continuous=True)
+        low = np.array([lowest_point(rig, p) for p in locked]) + trans[:, 2]
+        trans[:, 2] -= low                                              # re-ground: the lowest point on z = 0
+    poses = locked
     return poses.astype(np.float32), trans.astype(np.float32)
