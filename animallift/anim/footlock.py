@@ -174,8 +174,9 @@ def lock_feet(rig: Rig, poses: np.ndarray, trans: np.ndarray, planted: np.ndarra
                 patch = contact_patch(rig, solved, limb)                      # [B,2] patch − joint, x/y
                 fix = np.zeros_like(targets)
                 fix[:, :2] = patch - patch[len(run) // 2]
-                solved = (_solve_in_order(rig, solved, limb, targets - fix, flat) if continuous
-                          else solve_limb(rig, solved, limb, targets - fix))
+                solved = solve_limb(rig, solved, limb, targets - fix, flat=flat)
+            if continuous:
+                solved = _limit_steps(solved, limb)
             delta[frames] = solved[:, joints] - poses[frames][:, joints]
             known[frames] = True
         # swing: ease the correction from the last planted frame to the next one (cyclically for a loop); the
@@ -227,6 +228,15 @@ def _solve_in_order(rig: Rig, poses: np.ndarray, limb: tuple, targets: np.ndarra
 
 
 MAX_IK_STEP = 0.45   # rad per frame (26°)
+
+
+def _limit_steps(poses: np.ndarray, limb: tuple) -> np.ndarray:
+    """The IK angles of ``limb`` in consecutive poses [B,35,3] moved at most MAX_IK_STEP per frame (in order)."""
+    out = np.array(poses, dtype=np.float64)
+    for i in range(1, len(out)):
+        for j, ax in ((limb[0], 0), (limb[0], 1), (limb[1], 1)):
+            out[i, j, ax] = np.clip(out[i, j, ax], out[i - 1, j, ax] - MAX_IK_STEP, out[i - 1, j, ax] + MAX_IK_STEP)
+    return out
 
 
 def hermite(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray, s: np.ndarray) -> np.ndarray:

@@ -75,8 +75,8 @@ GROUNDING_PASSES = 3
 def settle(rig: Rig, key: str, *, frames: int, fps: float, species: str, rng: np.random.Generator,
            transition_seconds: float = 1.6) -> tuple[np.ndarray, np.ndarray]:
     """Stand, then go down into pose-pool key pose ``key`` ("sit" or "lie_sternal") over
-    ``transition_seconds`` (at most 70 % of the clip), then hold it breathing. Not a loop. Sitting keeps the
-    front paws locked on one spot (:func:`animallift.anim.footlock.lock_feet`); every frame is re-grounded on its
+    ``transition_seconds`` (at most 70 % of the clip), then hold it breathing. Not a loop. Every paw stays locked
+    on one spot (:func:`animallift.anim.footlock.lock_feet`, continuous IK); every frame is re-grounded on its
     lowest point."""
     style = STYLES[species]
     start = carriage(style, rng)
