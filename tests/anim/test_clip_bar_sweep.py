@@ -3,7 +3,7 @@ then `pipeline animate` with walk, trot, gallop, sit-down, lie-down, every frame
 skins (animallift.anim.clip_checks). Prints the table the issue reports; asserts the parts that hold on every
 clip now (and paw drift on the gaits). Known misses (session 11): edge ratios and vertices inside the body at
 hips/stifles (skinning), fur p99 on the lion's gallop/sit/lie, joint turns over 40° on the gallops (stance IK, 3
-frames a stance), the cat's trot (44°) and sit/lie (57°), lion lie-down drift 22 mm. The `photo` clip animate
+frames a stance), the cat's trot (44°) and walk (40.2°), lion lie-down drift 22 mm. The `photo` clip animate
 carries over is left out of the table."""
 from pathlib import Path
 
