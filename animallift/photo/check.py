@@ -161,6 +161,9 @@ def main(argv=None) -> int:
                                                 "the textures")
     ap.add_argument("--out", type=Path, default=Path("/tmp"), help="where the sheets and the json go")
     args = ap.parse_args(argv)
+    if args.assets and not args.photos:
+        # the coat labels (COATS.tsv) live beside the photos the run was made from
+        ap.error("--assets needs --photos FOLDER (the photos the run was made from, with their COATS.tsv)")
     torch.set_num_threads(1)
     args.out.mkdir(parents=True, exist_ok=True)
     report: dict = {}

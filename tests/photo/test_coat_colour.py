@@ -104,3 +104,13 @@ def test_texture_coat_scores_a_texture_by_the_devset_rule():
     got = coat_summary([golden, ginger, black])                 # the ambiguous one does not count
     assert (got["exact"], got["passes"], got["unambiguous"], got["n"]) == (1, 2, 2, 3)
     assert got["median_de00"] == round((golden["de00"] + ginger["de00"]) / 2, 2)
+
+
+def test_check_assets_without_photos_is_one_usage_line(capsys):
+    """`python -m animallift.photo.check --assets OUT` without --photos names the missing flag (exit 2), no traceback."""
+    from animallift.photo.check import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["--assets", "/nonexistent"])
+    assert e.value.code == 2
+    assert "--assets needs --photos" in capsys.readouterr().err
