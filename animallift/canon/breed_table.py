@@ -8,7 +8,7 @@ file ``breed_coeffs.npz`` (float64, exactly what the fit returns) and serves the
 
 Safety, as :mod:`animallift.coat.candidates`: the file records a digest of the canon sources (``canon/*.py``,
 ``canon/*.yaml``, ``errors.py``, ``atomic.py``) and of the template's arrays; on any mismatch it is ignored and the
-breeds are fitted as before (same values). ``pipeline precompute`` regenerates it; tests/canon/test_breed_table.py
+breeds are fitted as before (same values). ``pipeline precompute`` regenerates it (morphology.build_breed_table); tests/canon/test_breed_table.py
 fails when it is stale and checks stored coefficients against fresh fits.
 """
 from __future__ import annotations
@@ -58,21 +58,14 @@ def stored(template) -> dict[str, np.ndarray]:
     return _loaded[key][1]
 
 
-def build(template, path: Path = TABLE) -> int:
-    """Fit every breed-table breed and write ``path`` atomically; returns the count."""
-    from animallift.canon.breeds import load_breeds
-    from animallift.canon.morphology import fit_breed
-
-    ids = sorted(b.id for b in load_breeds())
-    coeffs = np.stack([fit_breed(i, template) for i in ids])
+def write(template, table: dict[str, np.ndarray], path: Path = TABLE) -> int:
+    """Write ``{breed id: coeffs [K]}`` to ``path`` atomically under the current digest; returns the row count.
+    The fitting loop is :func:`animallift.canon.morphology.build_breed_table` (this module imports nothing of
+    canon, so morphology can read it without an import cycle)."""
+    ids = sorted(table)
     tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez_compressed(tmp, digest=np.array(digest(template)), breed=np.array(ids), coeffs=coeffs)
+    np.savez_compressed(tmp, digest=np.array(digest(template)), breed=np.array(ids),
+                        coeffs=np.stack([table[i] for i in ids]))
     os.replace(tmp, path)
     _loaded.clear()
     return len(ids)
-
-
-if __name__ == "__main__":
-    from animallift.canon.template import load_template
-
-    print(f"{build(load_template())} breed coefficient rows -> {TABLE}")

@@ -106,11 +106,8 @@ class Breed:
     morphology: Morphology
     coat: Coat
     source: Sources
-
-    def coeffs(self) -> np.ndarray:
-        """Shape-key coefficients float64 [K] (order shape_space.SHAPE_KEY_NAMES) fitted to the morphology."""
-        from animallift.canon.morphology import breed_coeffs
-        return breed_coeffs(self.id).copy()
+    # Its fitted shape-key coefficients: canon.morphology.breed_coeffs(id) (a method here would import back into
+    # morphology, which imports this module).
 
 
 def _check_keys(d: Mapping, cls, where: str, optional=()) -> None:

@@ -27,6 +27,7 @@ from typing import Iterator, Mapping
 
 import numpy as np
 
+from animallift.canon import breed_table
 from animallift.canon.breeds import NUMERIC_FIELDS, Breed, Morphology, breeds_of, get_breed, load_breeds
 from animallift.canon.measure import ANATOMY_FIGURES
 from animallift.canon.shape_space import KEY_UNITS, SHAPE_KEY_NAMES
@@ -426,12 +427,15 @@ def fit_breed(breed_id: str, template=None) -> np.ndarray:
 def breed_coeffs(breed_id: str) -> np.ndarray:
     """Fitted coefficients [K] of a table entry (cached; read-only array): from the committed table when it is
     fresh (canon/breed_table.py), else fitted."""
-    from animallift.canon.breed_table import stored
-
-    c = stored(_template()).get(get_breed(breed_id).id)
+    c = breed_table.stored(_template()).get(get_breed(breed_id).id)
     c = fit_breed(breed_id) if c is None else c.copy()
     c.setflags(write=False)
     return c
+
+
+def build_breed_table(template, path=breed_table.TABLE) -> int:
+    """Fit every breed-table breed and write the committed table ``path`` (``pipeline precompute``); the count."""
+    return breed_table.write(template, {b.id: fit_breed(b.id, template) for b in load_breeds()}, path)
 
 
 # ------------------------------------------------------------------------------------------- presets (old API)

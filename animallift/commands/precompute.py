@@ -20,16 +20,18 @@ def register(sub) -> None:
 
 def run(args) -> int:
     from animallift.canon import breed_table
+    from animallift.canon.morphology import build_breed_table
     from animallift.canon.template import load_template
     from animallift.coat import candidates
 
     t = load_template()
-    tables = ((breed_table, "breed coefficient rows"), (candidates, "candidate curves"))
+    tables = ((breed_table, build_breed_table, "breed coefficient rows"),
+              (candidates, candidates.build, "candidate curves"))
     if args.check:
-        fresh = {mod: bool(mod.stored(t)) for mod, _ in tables}
+        fresh = {mod: bool(mod.stored(t)) for mod, _, _ in tables}
         for mod, ok in fresh.items():
             print(f"{mod.TABLE.name}: {'fresh' if ok else 'STALE (run `pipeline precompute`)'}")
         return 0 if all(fresh.values()) else 1
-    for mod, what in tables:
-        print(f"{mod.TABLE}: {mod.build(t)} {what}")
+    for mod, build, what in tables:
+        print(f"{mod.TABLE}: {build(t)} {what}")
     return 0

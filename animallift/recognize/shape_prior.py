@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from animallift.canon.morphology import SPECIES
+from animallift.canon.morphology import SPECIES, breed_coeffs as fitted_coeffs
 from animallift.recognize.recognition import Recognition
 
 
@@ -21,7 +21,7 @@ def breed_coeffs(rec: Recognition, k: int) -> np.ndarray:
     probs = np.asarray(rec.breed_probs, np.float64)
     top = rec.likeliest_breeds(k)
     table = load_breeds()
-    return np.tensordot(probs[top] / probs[top].sum(), np.stack([table[i].coeffs() for i in top]), axes=1)
+    return np.tensordot(probs[top] / probs[top].sum(), np.stack([fitted_coeffs(table[i].id) for i in top]), axes=1)
 
 
 def breed_shape(template, rec: Recognition, k: int) -> np.ndarray:

@@ -19,6 +19,7 @@ from animallift.synth import texture_coats as coats
 from animallift.synth import texture_coats_wild as wild
 from animallift.synth import texture_layers as L
 from animallift.synth.noise import Noise3, smoothstep
+from animallift.synth.texture_coat_paint import Coat
 from animallift.synth.texture_surface import Surface
 
 _RECIPES = {"dog": coats.dog, "cat": coats.cat, "fox": wild.fox, "wolf": wild.wolf, "bear": wild.bear,
@@ -75,7 +76,7 @@ def coat_texture(template, species: str, breed: str, rng: np.random.Generator, r
     return img, info
 
 
-def _fur_streaks(k: coats.Coat, s: Surface, nz: Noise3) -> None:
+def _fur_streaks(k: Coat, s: Surface, nz: Noise3) -> None:
     """Fine streaks elongated along the comb direction (full resolution; ≈ 2–3 mm across, 2 cm along)."""
     d = s.comb
     hi, lo = 380.0, 40.0
@@ -86,7 +87,7 @@ def _fur_streaks(k: coats.Coat, s: Surface, nz: Noise3) -> None:
         k.col *= (1.0 - 0.45 * k.tick * smoothstep(0.05, 0.45, v))[:, None]
 
 
-def _paint_pads_and_inner_ears(k: coats.Coat, species: str) -> None:
+def _paint_pads_and_inner_ears(k: Coat, species: str) -> None:
     s = k.s
     pads = smoothstep(-0.55, -0.8, s.n[:, 2]) * s.soft("paw_front", "paw_hind", iterations=0)
     pad_col = (0.12, 0.1, 0.1) if species != "cat" or k.nose[0] < 0.5 else (0.75, 0.5, 0.5)
@@ -96,7 +97,7 @@ def _paint_pads_and_inner_ears(k: coats.Coat, species: str) -> None:
     L.lerp(k.col, np.clip(inner_col, 0, 1), inner * 0.55)
 
 
-def _paint_face(k: coats.Coat, species: str) -> None:
+def _paint_face(k: Coat, species: str) -> None:
     """Nose leather with nostrils, a mouth line, and eyes (lid rim, iris, pupil, catch light)."""
     s, col = k.s, k.col
     hs = float(s.lm["head_scale"])

@@ -9,7 +9,7 @@ import numpy as np
 
 from animallift.synth import texture_layers as L
 from animallift.synth.noise import Noise3
-from animallift.synth.texture_coats import Coat, _black_and_tan, _tabby, _white_points
+from animallift.synth.texture_coat_paint import Coat, _black_and_tan, _tabby, _white_points
 from animallift.synth.texture_surface import Surface
 
 _NOSE = {"cat": "pink", "lion": "lion"}
@@ -29,6 +29,19 @@ def resolve(breed: str, handcrafted) -> str | None:
         if name in handcrafted:
             return name
     return None
+
+
+def table_or(breed: str, handcrafted, s, nz, rng):
+    """(name of the hand-written recipe, None) or (None, table-driven Coat) for a table breed."""
+    name = resolve(breed, handcrafted)
+    if name is not None:
+        return name, None
+    from animallift.canon.breeds import BreedTableError, get_breed
+    try:
+        get_breed(breed)
+    except BreedTableError:
+        return breed, None  # not in the table: the recipe's default branch
+    return None, table_coat(breed, s, nz, rng)
 
 
 def table_coat(breed: str, s: Surface, nz: Noise3, rng: np.random.Generator) -> Coat:

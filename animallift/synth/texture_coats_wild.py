@@ -1,4 +1,4 @@
-"""Coat recipes for foxes, wolves, bears and lions (see texture_coats.py for the Coat painter)."""
+"""Coat recipes for foxes, wolves, bears and lions (see texture_coat_paint.py for the Coat painter)."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,7 +6,8 @@ import numpy as np
 from animallift.synth import groom_fields as gf
 from animallift.synth import texture_layers as L
 from animallift.synth.noise import Noise3
-from animallift.synth.texture_coats import Coat, _pick, _table_or
+from animallift.synth.texture_coat_paint import Coat, _pick
+from animallift.synth.texture_coats_table import table_or as _table_or
 from animallift.synth.texture_surface import Surface
 
 

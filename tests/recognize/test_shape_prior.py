@@ -2,7 +2,7 @@
 import numpy as np
 
 from animallift.canon.breeds import load_breeds
-from animallift.canon.morphology import SPECIES
+from animallift.canon.morphology import SPECIES, breed_coeffs
 from animallift.canon.template import load_template
 from animallift.recognize.recognition import Recognition
 from animallift.recognize.shape_prior import breed_shape, confidence_blend, species_mix
@@ -21,7 +21,7 @@ def test_breed_shape_is_the_tables_fitted_shape():
     probs = np.zeros(len(table), np.float32)
     probs[pug] = 1.0
     v = breed_shape(t, _rec(np.eye(6)[0], probs), k=5)
-    assert np.allclose(v, t.shape(table[pug].coeffs())[0], atol=1e-5)
+    assert np.allclose(v, t.shape(breed_coeffs(table[pug].id))[0], atol=1e-5)
     grey = next(i for i, b in enumerate(table) if b.id == "italian_greyhound")
     probs[grey] = 1.0  # half pug, half greyhound: a mix of the two, unlike either
     mixed = breed_shape(t, _rec(np.eye(6)[0], probs / 2), k=5)
