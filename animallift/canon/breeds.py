@@ -12,8 +12,6 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Mapping
 
-import numpy as np
-
 from animallift.errors import AnimalLiftError
 
 TABLE_PATH = Path(__file__).with_name("breeds.yaml")
