@@ -25,13 +25,14 @@ PHOTOS = Path(__file__).resolve().parents[2] / "shared" / "photos"   # beside th
 def main(argv=None) -> int:
     import torch
 
+    from animallift.coat.photo_coat import PhotoCoatConfig
     from animallift.engine.stage import ImageInput
     from animallift.engine.store import Store
     from animallift.imaging import write_png
     from animallift.photo.check import coat_summary, texture_coat
     from animallift.parts import Geometry
     from animallift.recognize.recognition import Recognition
-    from animallift.stages.texture import PhotoCoatParams, texture
+    from animallift.stages.texture import texture
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("artifacts", type=Path, help="the --artifacts folder of a pipeline run over the photos")
@@ -40,7 +41,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, help="write each texture here as STEM.png")
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
-    fields = {f.name for f in dataclasses.fields(PhotoCoatParams)}
+    fields = {f.name for f in dataclasses.fields(PhotoCoatConfig)}
     over = {}
     for item in args.set:
         name, _, value = item.partition("=")
@@ -50,7 +51,7 @@ def main(argv=None) -> int:
             over[name] = json.loads(value)           # numbers, true / false
         except ValueError:
             over[name] = value                       # a word: "none", "fused"
-    params = dataclasses.replace(PhotoCoatParams(), **over)
+    params = dataclasses.replace(PhotoCoatConfig(), **over)
     with open(args.photos / "COATS.tsv", newline="") as f:
         labels = {r["filename"]: r for r in csv.DictReader(f, delimiter="\t")}
     store = Store(args.artifacts)

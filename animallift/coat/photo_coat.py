@@ -41,63 +41,85 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Literal
 
 import numpy as np
 
 from animallift.coat.curves import QUANTILES, quantile_curves
+from animallift.fields import param
 from animallift.photo.colour import lab_to_srgb, srgb_to_lab
 from animallift.photo.illuminant import IlluminantConfig, correct_colours
 
 
 @dataclass(frozen=True)
 class PhotoCoatConfig:
-    res: int = 512
-    """texture resolution (power of two)."""
-    candidates_per_breed: int = 3
-    """seeded colourways of each recipe breed considered when picking the recipe."""
-    chroma_keep: float = 0.5
-    """share of the recipe's own chroma deviation (per lightness rank) kept on top of the photo's colour."""
-    lit_median: float = 0.7
-    """the photo lightness quantile that becomes the texture's median (0.5: no shading compensation)."""
-    min_pixels: int = 64
-    """fewer animal pixels than this: the photo says too little, the recipe's own colours are kept."""
-    seed: int = 0
-    coat_hues: tuple[float, float] | None = (0.0, 110.0)
-    """CIELAB hue angles (degrees) a coloured coat pixel may have: fur gets its colour from melanins, black-brown
-    to red-yellow (hue ~20-100°); a pixel of chroma >= ``coat_chroma`` outside this range is not coat (grass in
-    front of a fox, a dog's blue jacket, sky through the mask) and is dropped, unless that would leave fewer than
-    ``min_pixels``. None: keep every pixel."""
-    coat_chroma: float = 8.0
-    """chroma (C*ab) from which a pixel's hue counts (greys and near-greys of any hue are coat)."""
-    vivid_chroma: float = 20.0
-    """chroma (C*ab) from which a coat pixel's hue must also be >= ``vivid_hue_min``. Issue 22: of the devset's
-    pixels of C >= 20, hue < 40° is 9.0 % of the frisbee lion's (lion_02: the red toy in its mouth, median C 63,
-    hue 31°) and at most 0.9 % of every other photo's (gums, tongues); the reddest real coats (red foxes, the
-    ridgeback, lions) lie at hue 44-75°. The rank transfer gave those red pixels to the darkest coat texels,
-    the mane, which turned salmon."""
-    vivid_hue_min: float = 40.0
-    """the lowest CIELAB hue (degrees) of a pixel of chroma >= ``vivid_chroma`` that is coat (module docstring
-    of ``vivid_chroma``); a red of that chroma is a toy, a collar, a tongue."""
-    breed_prior: float = 0.5
-    """weight of the picked recipe's a*, b* curves for a photo coat of chroma 0 (module docstring, step 3); 0: the
-    photo's colours alone. Devset (issue 23): 0.4–0.6 give the same classes."""
-    prior_chroma: float = 8.0
-    """σ of the breed prior's fall-off with the photo's chroma (C*ab): the weight halves at C = σ."""
-    illuminant: IlluminantConfig = IlluminantConfig()
-    """colour constancy: the scene light estimated around the mask and the photo corrected to daylight before
-    its colours are read (:mod:`animallift.photo.illuminant`)."""
+    """How the photo's coat becomes the texture: the texture stage's params (``--set texture.NAME=value``).
+    ``breeds`` and ``species_from`` choose the candidate recipes (:mod:`animallift.coat.recipe_breeds`, called
+    by the stage); ``illuminant*`` are :attr:`light`; the rest is read by :func:`photo_coat`."""
+
+    res: int = param(512, "texture resolution, texels (a power of two; at most 2048: 8192 took > 300 s)", ge=16,
+                     le=2048)
+    breeds: int = param(1, "the recognizer's likeliest breeds whose coat recipes are candidates", ge=1, le=200)
+    species_from: Literal["recognize", "fused"] = param(
+        "fused", "species of the recipe: the recognizer's, or c·recognizer + (1 − c)·geometry head (c: the "
+                 "recognizer's confidence)")
+    candidates_per_breed: int = param(3, "seeded colourways per recipe breed among which the closest is picked",
+                                      ge=1, le=64)
+    chroma_keep: float = param(0.5, "share of the recipe's own colour variation kept on top of the photo's",
+                               ge=0.0, le=1.0)
+    lit_median: float = param(0.7, "photo lightness quantile that becomes the texture's median: shading only "
+                                   "darkens a coat (0.5 = no compensation)", gt=0.0, lt=1.0)
+    seed: int = param(0, "seed of the recipe colourways", ge=0, le=2**63 - 1)
+    illuminant: Literal["none", "grey_world", "shades_of_grey", "grey_edge", "white_patch"] = param(
+        "white_patch", "colour constancy: how the scene's light is estimated before the coat colours are read "
+                       "(corrected to daylight by von Kries; grayscale photos are left as they are)")
+    illuminant_region: Literal["background", "frame"] = param(
+        "frame", "pixels the light is estimated from: outside the animal mask, or the whole photo")
+    illuminant_strength: float = param(1.0, "share of the correction applied (0: none, 1: full)", ge=0.0, le=1.0)
+    # Fur gets its colour from melanins, black-brown to red-yellow (hue ~20-100°): a pixel of chroma >=
+    # coat_chroma outside coat_hue_range is not coat (grass in front of a fox, a dog's blue jacket, sky through
+    # the mask) and is dropped, unless that would leave fewer than min_pixels.
+    coat_hues: bool = param(True, "read only coat-coloured photo pixels (black-brown to red-yellow and greys; "
+                                  "grass, sky, a blue jacket inside the mask are not fur)")
+    coat_hue_range: tuple[float, float] = param((0.0, 110.0), "CIELAB hue angles (degrees) a coloured coat pixel "
+                                                              "may have (with coat_hues)", ge=0.0, le=360.0)
+    coat_chroma: float = param(8.0, "chroma (C*ab) from which a pixel's hue counts (greys and near-greys of any "
+                                    "hue are coat)", ge=0.0, le=200.0)
+    # Issue 22: of the devset's pixels of C >= 20, hue < 40° is 9.0 % of the frisbee lion's (lion_02: the red toy
+    # in its mouth, median C 63, hue 31°) and at most 0.9 % of every other photo's (gums, tongues); the reddest
+    # real coats (red foxes, the ridgeback, lions) lie at hue 44-75°. The rank transfer gave those red pixels to
+    # the darkest coat texels, the mane, which turned salmon.
+    vivid_chroma: float = param(20.0, "chroma (C*ab) from which a coat pixel's hue must also be >= "
+                                      "vivid_hue_min (a vivid red is a toy, a collar, a tongue)", ge=0.0, le=200.0)
+    vivid_hue_min: float = param(40.0, "the lowest CIELAB hue (degrees) of a coat pixel of chroma >= "
+                                       "vivid_chroma", ge=0.0, le=360.0)
+    min_pixels: int = param(64, "fewer animal pixels than this: the photo says too little, the recipe's own "
+                                "colours are kept", ge=1, le=10**8)
+    # Module docstring, step 3. Devset (issue 23): breed_prior 0.4–0.6 give the same classes.
+    breed_prior: float = param(0.5, "weight of the picked recipe's a*, b* curves for a photo coat of chroma 0 "
+                                    "(0: the photo's colours alone)", ge=0.0, le=1.0)
+    prior_chroma: float = param(8.0, "σ of the breed prior's fall-off with the photo's chroma (C*ab): the weight "
+                                     "halves at C = σ", gt=0.0, le=200.0)
+
+    @property
+    def light(self) -> IlluminantConfig:
+        """Colour constancy: the scene light estimated and the photo corrected to daylight before its colours
+        are read (:mod:`animallift.photo.illuminant`; its other settings at their defaults)."""
+        return IlluminantConfig(method=self.illuminant, region=self.illuminant_region,
+                                strength=self.illuminant_strength)
 
 
 def animal_pixels(rgb: np.ndarray, mask: np.ndarray, config: PhotoCoatConfig | None = None) -> np.ndarray:
     """float64 [M,3] CIELAB of the photo's coat pixels: the coat descriptor's mask interior
     (:func:`animallift.photo.coat_colour.interior_lab`), without pixels of a colour no coat has
-    (``config.coat_hues``; vivid reds: ``config.vivid_hue_min``) and the 2 % lightest and darkest."""
+    (``config.coat_hues``, ``coat_hue_range``; vivid reds: ``config.vivid_hue_min``) and the 2 % lightest and
+    darkest."""
     from animallift.photo.coat_colour import interior_lab
 
     config = config or PhotoCoatConfig()
     lab = interior_lab(rgb, mask)
-    if config.coat_hues is not None and len(lab):
-        lo, hi = config.coat_hues
+    if config.coat_hues and len(lab):
+        lo, hi = config.coat_hue_range
         hue = np.degrees(np.arctan2(lab[:, 2], lab[:, 1])) % 360.0
         chroma = np.hypot(lab[:, 1], lab[:, 2])
         coat = (chroma < config.coat_chroma) | ((hue >= lo) & (hue <= hi))
@@ -226,7 +248,7 @@ def photo_coat(template, species: str, rgb: np.ndarray, mask: np.ndarray,
     (optionally) its likeliest breed-table ids ``breeds`` (their recipes are the candidates)."""
     from animallift.synth.texture import coat_texture
 
-    rgb, light = correct_colours(rgb, mask, config.illuminant)
+    rgb, light = correct_colours(rgb, mask, config.light)
     pixels = animal_pixels(rgb, mask, config)
     info = {"species": species, "animal_pixels": int(len(pixels)), "illuminant": light}
     if len(pixels) < config.min_pixels:

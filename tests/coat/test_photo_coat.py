@@ -3,7 +3,6 @@ import numpy as np
 
 from animallift.coat.photo_coat import PhotoCoatConfig, animal_pixels
 from animallift.photo.colour import lab_to_srgb, srgb_to_lab
-from animallift.photo.illuminant import IlluminantConfig
 
 
 def fox_with_grass():
@@ -20,11 +19,11 @@ def test_grass_and_blue_cloth_are_not_coat_but_greys_are():
     rgb, mask = fox_with_grass()
     kept = animal_pixels(rgb, mask)
     assert len(kept) > 100 and kept[:, 1].min() > 20                      # only the ginger pixels
-    everything = animal_pixels(rgb, mask, PhotoCoatConfig(coat_hues=None))
+    everything = animal_pixels(rgb, mask, PhotoCoatConfig(coat_hues=False))
     assert everything[:, 1].min() < -20 and len(everything) > len(kept)
     grey = np.full_like(rgb, 0.5)
     grey[..., 2] = 0.53                                                    # a cool grey (low chroma): still coat
-    assert len(animal_pixels(grey, mask)) == len(animal_pixels(grey, mask, PhotoCoatConfig(coat_hues=None)))
+    assert len(animal_pixels(grey, mask)) == len(animal_pixels(grey, mask, PhotoCoatConfig(coat_hues=False)))
 
 
 def test_a_vivid_red_toy_is_not_coat_but_a_red_fox_and_a_brown_mane_are():
@@ -63,10 +62,10 @@ def test_photo_coat_corrects_a_cast_before_reading_the_coat():
     lin = np.where(mask[..., None] > 0, srgb_to_linear(np.array([0.5, 0.5, 0.5])),
                    0.1 + 0.7 * rng.random((160, 200, 1)))
     blue = linear_to_srgb(lin * np.array([0.75, 1.0, 1.35])).astype(np.float32)   # a grey animal in blue shade
-    cfg = PhotoCoatConfig(res=64, candidates_per_breed=1, illuminant=IlluminantConfig(method="grey_edge"))
+    cfg = PhotoCoatConfig(res=64, candidates_per_breed=1, illuminant="grey_edge")
     t = load_template()
     _, plain = photo_coat(t, "wolf", blue, mask, PhotoCoatConfig(res=64, candidates_per_breed=1,
-                                                                 illuminant=IlluminantConfig(method="none")))
+                                                                 illuminant="none"))
     _, fixed = photo_coat(t, "wolf", blue, mask, cfg)
     assert fixed["illuminant"]["corrected"] and not plain["illuminant"]["corrected"]
     assert plain["photo_median_lab"][2] < -8 and abs(fixed["photo_median_lab"][2]) < 3, (plain, fixed)
@@ -96,13 +95,12 @@ def test_a_near_grey_photo_takes_the_breed_hue_but_keeps_its_lightness():
     yy, xx = np.mgrid[0:120, 0:160]
     mask = (((yy - 60) / 50.0) ** 2 + ((xx - 80) / 60.0) ** 2 < 1).astype(np.float32)
     shade = 0.85 + 0.3 * (xx / 160.0)                                     # some lightness spread to rank
-    no_light = IlluminantConfig(method="none")
 
     def coat(lab, prior):
         rgb = np.full((120, 160, 3), 0.5, np.float32)
         rgb[mask > 0] = lab_to_srgb(np.array(lab))
         rgb = np.clip(rgb * shade[..., None], 0, 1).astype(np.float32)
-        cfg = PhotoCoatConfig(res=64, candidates_per_breed=1, illuminant=no_light, breed_prior=prior)
+        cfg = PhotoCoatConfig(res=64, candidates_per_breed=1, illuminant="none", breed_prior=prior)
         tex, info = photo_coat(t, "bear", rgb, mask, cfg, ("brown_bear",))
         occ = t.uv_mask(64)
         return np.median(srgb_to_lab(tex[occ].astype(np.float64)), axis=0), info
@@ -131,5 +129,5 @@ def test_without_a_seen_breed_no_striped_or_spotted_recipe_is_a_candidate():
     mask = (((yy - 60) / 50.0) ** 2 + ((xx - 80) / 60.0) ** 2 < 1).astype(np.float32)
     rgb = np.full((120, 160, 3), 0.3, np.float32) * (0.7 + 0.6 * (xx / 160.0))[..., None]   # uniform, side-lit
     _, info = photo_coat(load_template(), "cat", rgb.astype(np.float32), mask,
-                         PhotoCoatConfig(res=64, illuminant=IlluminantConfig(method="none")))
+                         PhotoCoatConfig(res=64, illuminant="none"))
     assert pattern[info["recipe"]] not in SPATIAL_PATTERNS, info
