@@ -1,5 +1,5 @@
-"""No two modules of the package import each other, lazily (inside a function) or not (issue 26: canon/breeds ↔
-canon/morphology ↔ canon/breed_table and synth/texture_coats ↔ synth/texture_coats_table were such pairs)."""
+"""No import cycle in the package, lazy imports (inside a function) included (issue 26: canon/breeds ↔
+canon/morphology ↔ canon/breed_table and synth/texture_coats ↔ synth/texture_coats_table were such cycles)."""
 from __future__ import annotations
 
 import ast
@@ -26,11 +26,38 @@ def _imported(path: Path) -> set[str]:
     return out
 
 
-def test_no_two_modules_import_each_other():
+def _cycle(graph: dict[str, set[str]]) -> list[str]:
+    """One import cycle of ``graph`` (module -> modules it imports) as [a, b, ..., a], or [] when there is none."""
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+    path: list[str] = []
+
+    def visit(m: str) -> list[str]:
+        state[m] = 1
+        path.append(m)
+        for d in sorted(graph[m]):
+            if state.get(d) == 1:
+                return path[path.index(d):] + [d]
+            if d not in state and (found := visit(d)):
+                return found
+        state[m] = 2
+        path.pop()
+        return []
+
+    for m in sorted(graph):
+        if m not in state and (found := visit(m)):
+            return found
+    return []
+
+
+def test_no_module_imports_back_into_an_importer():
     graph = {_module_name(p): _imported(p) for p in PKG.rglob("*.py")}
-    mutual = sorted({tuple(sorted((a, b))) for a, deps in graph.items() for b in deps
-                     if b != a and a in graph.get(b, ())})
-    assert not mutual, f"modules importing each other: {mutual}"
+    graph = {m: {d for d in deps if d in graph and d != m} for m, deps in graph.items()}
+    assert _cycle(graph) == [], f"import cycle: {' -> '.join(_cycle(graph))}"
+
+
+def test_the_cycle_finder_finds_a_longer_cycle():
+    assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == ["a", "b", "c", "a"]
+    assert _cycle({"a": {"b"}, "b": set(), "c": {"a", "b"}}) == []
 
 
 def test_the_check_sees_a_lazy_import_back(tmp_path):
