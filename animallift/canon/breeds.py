@@ -12,8 +12,6 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Mapping
 
-import numpy as np
-
 from animallift.errors import AnimalLiftError
 
 TABLE_PATH = Path(__file__).with_name("breeds.yaml")
@@ -106,11 +104,8 @@ class Breed:
     morphology: Morphology
     coat: Coat
     source: Sources
-
-    def coeffs(self) -> np.ndarray:
-        """Shape-key coefficients float64 [K] (order shape_space.SHAPE_KEY_NAMES) fitted to the morphology."""
-        from animallift.canon.morphology import breed_coeffs
-        return breed_coeffs(self.id).copy()
+    # Its fitted shape-key coefficients: canon.morphology.breed_coeffs(id) (a method here would import back into
+    # morphology, which imports this module).
 
 
 def _check_keys(d: Mapping, cls, where: str, optional=()) -> None:
