@@ -19,7 +19,13 @@ def default_clip(rig):
     return lambda name: cache.setdefault(name, make_clip(name, rig))
 
 
-@pytest.mark.parametrize("name", CLIP_NAMES)
+# sit-down and lie-down lock all four paws frame by frame (issue 24): about a minute each on 2 cores, so they run
+# with the long checks (-m slow); the gaits and idle stay in the default suite
+_SLOW_CLIPS = ("sit_down", "lie_down")
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in _SLOW_CLIPS else n
+                                  for n in CLIP_NAMES])
 def test_every_clip_is_deterministic_finite_and_moves(rig, default_clip, name):
     a, b = default_clip(name), make_clip(name, rig, seed=0)
     assert a.pose.tobytes() == b.pose.tobytes() and a.trans.tobytes() == b.trans.tobytes()

@@ -3,6 +3,7 @@ before/after; neither is the source's preview (issue 24 and issue 27's bar)."""
 import shutil
 
 import numpy as np
+import pytest
 
 from animallift.imaging import load_image, write_png
 
@@ -14,6 +15,7 @@ def _with_source_preview(asset_dir, tmp_path):
     return src
 
 
+@pytest.mark.slow  # renders a strip of every clip, sit/lie included: ~50 s on 2 cores
 def test_animate_preview_is_a_strip_of_the_clips(tmp_path, asset_dir, cli):
     src = _with_source_preview(asset_dir, tmp_path)
     assert cli("animate", src, "--clip", "walk", "--clip", "sit-down", "--seconds", "1", "-o", tmp_path / "a")[0] == 0
