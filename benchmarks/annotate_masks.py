@@ -96,14 +96,14 @@ def main() -> None:
         return
     photo = _photo(args.photo)
     if args.cmd == "init":
-        from animallift.fit.refmask import sha256_file
+        from animallift.imaging import file_digest
         from animallift.imaging import load_image
 
         h, w = load_image(photo).rgb.shape[:2]
         path = MASKS / f"{photo.stem}.json"
         if path.exists():
             raise SystemExit(f"{path} exists")
-        path.write_text(json.dumps({"photo": photo.name, "sha256": sha256_file(photo), "image_size": [w, h],
+        path.write_text(json.dumps({"photo": photo.name, "sha256": file_digest(photo), "image_size": [w, h],
                                     "add": [], "subtract": []}, indent=1) + "\n")
         print(path)
         return

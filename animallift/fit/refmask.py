@@ -8,7 +8,6 @@ pipeline: :func:`load_reference_mask` checks the photo's hash so a mask never sc
 """
 from __future__ import annotations
 
-import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from animallift.errors import InputError
+from animallift.imaging import file_digest
 
 
 @dataclass(frozen=True)
@@ -50,14 +50,6 @@ def polygon_raster(poly: np.ndarray, width: int, height: int) -> np.ndarray:
     return out
 
 
-def sha256_file(path: str | Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def read_reference(path: str | Path) -> ReferenceMask:
     """The :class:`ReferenceMask` in the JSON file ``path``; InputError naming the file if it is malformed."""
     path = Path(path)
@@ -90,7 +82,7 @@ def load_reference_mask(folder: str | Path, photo: str | Path) -> np.ndarray | N
     if not path.is_file():
         return None
     ref = read_reference(path)
-    digest = sha256_file(photo)
+    digest = file_digest(photo)
     if digest != ref.sha256:
         raise InputError(f"{path}: traced on a photo with sha256 {ref.sha256[:12]}…, but {photo} has "
                          f"{digest[:12]}…; trace this photo again or point at the right one")

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from animallift.errors import InputError
-from animallift.fit.refmask import load_reference_mask, polygon_raster, read_reference, sha256_file
+from animallift.fit.refmask import load_reference_mask, polygon_raster, read_reference
+from animallift.imaging import file_digest
 
 
 def test_polygon_raster_takes_pixel_centres():
@@ -17,7 +18,7 @@ def test_polygon_raster_takes_pixel_centres():
 def _write(tmp_path, photo_bytes=b"not really a jpeg", **over):
     photo = tmp_path / "cat_99_test.jpg"
     photo.write_bytes(photo_bytes)
-    d = {"photo": photo.name, "sha256": sha256_file(photo), "image_size": [10, 8],
+    d = {"photo": photo.name, "sha256": file_digest(photo), "image_size": [10, 8],
          "add": [[[0, 0], [10, 0], [10, 8], [0, 8]]], "subtract": [[[4, 2], [8, 2], [8, 6], [4, 6]]]}
     d.update(over)
     folder = tmp_path / "masks"
